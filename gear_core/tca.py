@@ -1,0 +1,292 @@
+"""Unloaded tooth contact analysis (TCA) of a spur pair under axial misalignment.
+
+Frames (all in m, rad). Pinion axis along z through the origin, gear axis through
+O2 = (0, a, 0); z = 0 is mid-face of both members. The pinion drives clockwise; the working
+flank is the right flank of each member in its own frame (tooth on +y, see ``geometry``). The
+line of action runs from the pinion base tangent point T1 = r_b1 (-sin a_w, cos a_w) in the
+direction d = (cos a_w, sin a_w); the pinion roll length of a contact point is its distance
+from T1, the gear roll length its distance from T2.
+
+Misalignment (Litvin & Fuentes 2004, sec. 9.4; DESIGN.md section 3) turns the gear about its
+mid-face point: *horizontal* about the x axis (the gear axis stays in the plane of both axes,
+the centre distance varies along the face), *vertical* about the line of centres y (crossed
+axes).
+
+Separation. Involutes of one base circle are parallel curves: a point at radius R and clockwise
+angle theta from the tooth axis lies on the involute of "angle" zeta = theta + inv a_R, and its
+distance to the flank (zeta_0 = pi/(2z) + 2 x tan a / z + inv a) along the common normal is
+exactly r_b (zeta - zeta_0). A modification delta (material removed) adds delta. Rotating the
+gear back by dphi moves its flank along that normal by r_b2 dphi, so this distance is the
+transmission error (along the line of action) needed to close the gap. The gap of a tooth pair in
+a face slice is the minimum of that distance over the points of the other flank in the slice
+(the tangency condition, solved by Newton iteration on the roll parameter), evaluated both ways so
+that tip-corner contact outside the path of contact is found too.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .config import Condition, Design, FlankModification
+from .geometry import Member, Pair, flank_deviation_m, involute, involute_point
+
+
+@dataclass(frozen=True)
+class MeshGrid:
+    """Mesh positions over one mesh cycle, candidate tooth pairs and face slices.
+
+    pinion_angle_rad[p]: pinion rotation from the reference position (pair 0 at the start of
+    contact A). pair_offset[k]: tooth pair index k; its nominal pinion roll length is
+    rho_A + r_b1 phi + k p_b. face_m[j]: slice centres from mid-face; face_step_m: slice width.
+    """
+
+    pinion_angle_rad: np.ndarray
+    pair_offset: np.ndarray
+    face_m: np.ndarray
+    face_step_m: float
+
+    @property
+    def mesh_phase(self) -> np.ndarray:
+        return np.arange(self.pinion_angle_rad.size) / self.pinion_angle_rad.size
+
+
+def mesh_grid(pair: Pair, positions: int, face_slices: int) -> MeshGrid:
+    """Uniform positions over one mesh cycle (angular pitch 2 pi / z1), slices over the common face.
+
+    The candidate pairs reach one base pitch beyond each end of the path of contact so that
+    premature and tip contact outside the theoretical path can be found.
+    """
+    z1 = pair.pinion.teeth
+    phi = np.arange(positions) * (2 * math.pi / z1) / positions
+    n_ahead = int(math.ceil(pair.contact_ratio)) + 1
+    offsets = np.arange(-1, n_ahead)
+    width = min(pair.pinion.face_width_m, pair.gear.face_width_m)
+    step = width / face_slices
+    face = -0.5 * width + step * (np.arange(face_slices) + 0.5)
+    return MeshGrid(phi, offsets, face, step)
+
+
+def _rot_cw(x, y, angle):
+    """Rotate points clockwise by ``angle`` (clockwise angles from +y grow)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return x * c + y * s, -x * s + y * c
+
+
+def misalignment_matrix(condition: Condition) -> np.ndarray:
+    """R = R_x(-gamma_h) R_y(gamma_v): horizontal about x (in the plane of the axes), vertical
+    about the line of centres y (out of that plane).
+
+    Signs: a positive horizontal angle opens the centre distance towards the +z face end, a
+    positive vertical angle moves the gear axis at +z along +x; both then open the gap at +z,
+    as in the first-order projection f_ma(z) = z (tan g_h sin a_w + tan g_v cos a_w)."""
+    gh, gv = -condition.horizontal_rad, condition.vertical_rad
+    rx = np.array([[1, 0, 0], [0, math.cos(gh), -math.sin(gh)], [0, math.sin(gh), math.cos(gh)]])
+    ry = np.array([[math.cos(gv), 0, math.sin(gv)], [0, 1, 0], [-math.sin(gv), 0, math.cos(gv)]])
+    return rx @ ry
+
+
+class _Kinematics:
+    """Tooth orientations for the nominal (conjugate) motion of the pair."""
+
+    def __init__(self, pair: Pair, grid: MeshGrid, condition: Condition):
+        self.pair, self.grid = pair, grid
+        p, g = pair.pinion, pair.gear
+        aw = pair.operating_pressure_angle_rad
+        self.aw = aw
+        self.rot = misalignment_matrix(condition)
+        self.o2 = np.array([0.0, pair.center_distance_m, 0.0])
+        rho_a = pair.start_roll_m
+        # clockwise angle of the LOA point at roll u from the pinion axis, and of the flank point
+        self.beta0 = self._loa_angle(p, rho_a) - float(p.half_thickness_angle(math.hypot(p.base_radius_m, rho_a)))
+        rho2_a = pair.line_of_action_length_m - rho_a
+        self.gamma0 = self._loa_angle(g, rho2_a) - float(g.half_thickness_angle(math.hypot(g.base_radius_m, rho2_a)))
+
+    def _loa_angle(self, member: Member, roll: float) -> float:
+        rb, aw = member.base_radius_m, self.aw
+        x, y = -rb * math.sin(aw) + roll * math.cos(aw), rb * math.cos(aw) + roll * math.sin(aw)
+        return math.atan2(x, y)
+
+    def pinion_tooth_angle(self):
+        """beta[p, k]: clockwise angle of pinion tooth k's axis at position p."""
+        g = self.grid
+        return self.beta0 + g.pinion_angle_rad[:, None] + g.pair_offset[None, :] * (2 * math.pi / self.pair.pinion.teeth)
+
+    def gear_tooth_angle(self):
+        """gamma[p, k]: clockwise angle of gear tooth k's axis in the gear's canonical frame."""
+        g = self.grid
+        phi2 = g.pinion_angle_rad * self.pair.pinion.teeth / self.pair.gear.teeth
+        return self.gamma0 - phi2[:, None] - g.pair_offset[None, :] * (2 * math.pi / self.pair.gear.teeth)
+
+    # point transforms between the pinion frame (fixed) and the gear's canonical frame
+    def to_gear(self, x, y, z):
+        q = np.stack([x, y - self.o2[1], z], axis=-1) @ self.rot   # R^T (X - O2)
+        return -q[..., 0], -q[..., 1], q[..., 2]
+
+    def to_pinion(self, x, y, z):
+        q = np.stack([-x, -y, z], axis=-1) @ self.rot.T            # R q
+        return q[..., 0], q[..., 1] + self.o2[1], q[..., 2]
+
+
+def _flank_points(member: Member, mod: FlankModification, roll, face, tooth_angle):
+    """Modified right-flank points of teeth at ``tooth_angle`` (clockwise), roll in m."""
+    x, y, nx, ny = involute_point(member, roll)
+    dev = flank_deviation_m(member, mod, roll, face)
+    x, y = x - dev * nx, y - dev * ny
+    return _rot_cw(x, y, tooth_angle)
+
+
+def _distance_to_flank(member: Member, mod: FlankModification, x, y, face, tooth_angle):
+    """Signed normal distance (m) of points (x, y) to the modified right flank of a tooth whose
+    axis is at clockwise angle ``tooth_angle``: r_b (zeta - zeta_0) + delta(rho, z).
+    Returns (distance, roll length of the flank point on the same normal)."""
+    radius = np.hypot(x, y)
+    theta = np.arctan2(x, y) - tooth_angle
+    rb = member.base_radius_m
+    cos_a = np.clip(rb / radius, -1.0, 1.0)
+    a_r = np.arccos(cos_a)
+    zeta = theta + involute(a_r)
+    zeta0 = float(member.half_thickness_angle(rb))   # psi at the base circle = zeta_0
+    roll = np.sqrt(np.maximum(radius**2 - rb**2, 0.0))
+    return rb * (zeta - zeta0) + flank_deviation_m(member, mod, roll, face), roll
+
+
+def _minimise(fun, u0, lo, hi, iterations=8, h=2e-7):
+    """Vectorised Newton search for the minimum of fun(u) on [lo, hi] (clipped)."""
+    u = np.clip(u0, lo, hi)
+    for _ in range(iterations):
+        fm, f0, fp = fun(u - h), fun(u), fun(u + h)
+        d1 = (fp - fm) / (2 * h)
+        d2 = np.maximum((fp - 2 * f0 + fm) / h**2, 1e-3)
+        u = np.clip(u - d1 / d2, lo, hi)
+    return u
+
+
+@dataclass(frozen=True)
+class Separation:
+    """Unloaded separation of every candidate contact (positions x pairs x slices).
+
+    gap_m: TE (along the line of action) needed to close the gap, +inf where the flanks cannot
+    meet; pinion_roll_m / gear_roll_m: roll lengths of the closest points; corner: True where the
+    closest point is a tip corner (contact outside the involute path).
+    """
+
+    grid: MeshGrid
+    gap_m: np.ndarray
+    pinion_roll_m: np.ndarray
+    gear_roll_m: np.ndarray
+    corner: np.ndarray
+
+    @property
+    def ste_m(self) -> np.ndarray:
+        """Static (unloaded) transmission error: the first contact closes the smallest gap."""
+        return self.gap_m.reshape(self.gap_m.shape[0], -1).min(axis=1)
+
+
+def separation(pair: Pair, design: Design, condition: Condition, grid: MeshGrid) -> Separation:
+    """Unloaded separation from the 3D modified flanks (module docstring), both ways:
+    pinion points against the gear flank, gear points against the pinion flank."""
+    kin = _Kinematics(pair, grid, condition)
+    p, g = pair.pinion, pair.gear
+    beta = kin.pinion_tooth_angle()[:, :, None]
+    gamma = kin.gear_tooth_angle()[:, :, None]
+    shape = (grid.pinion_angle_rad.size, grid.pair_offset.size, grid.face_m.size)
+    face = np.broadcast_to(grid.face_m, shape)
+    nominal = pair.start_roll_m + p.base_radius_m * grid.pinion_angle_rad[:, None, None] \
+        + grid.pair_offset[None, :, None] * pair.base_pitch_m + np.zeros(shape)
+    L = pair.line_of_action_length_m
+    lo1, hi1 = max(p.form_roll_length_m, 0.0), p.tip_roll_length_m
+    lo2, hi2 = max(g.form_roll_length_m, 0.0), g.tip_roll_length_m
+
+    def pinion_side(u):   # pinion flank point at roll u -> distance to the gear flank
+        x, y = _flank_points(p, design.pinion, u, face, beta)
+        xg, yg, zg = kin.to_gear(x, y, face)
+        return _distance_to_flank(g, design.gear, xg, yg, zg, gamma)
+
+    def gear_side(u):     # gear flank point at roll u -> distance to the pinion flank
+        xg, yg = _flank_points(g, design.gear, u, face, gamma)
+        x, y, z = kin.to_pinion(xg, yg, face)
+        return _distance_to_flank(p, design.pinion, x, y, z, beta)
+
+    u1 = _minimise(lambda u: pinion_side(u)[0], nominal, lo1, hi1)
+    gap1, roll2_of_1 = pinion_side(u1)
+    ok1 = (roll2_of_1 >= lo2 - 1e-9) & (roll2_of_1 <= hi2 + 1e-9)
+    u2 = _minimise(lambda u: gear_side(u)[0], L - nominal, lo2, hi2)
+    gap2, roll1_of_2 = gear_side(u2)
+    ok2 = (roll1_of_2 >= lo1 - 1e-9) & (roll1_of_2 <= hi1 + 1e-9)
+
+    gap1 = np.where(ok1, gap1, np.inf)
+    gap2 = np.where(ok2, gap2, np.inf)
+    use1 = gap1 <= gap2
+    gap = np.where(use1, gap1, gap2)
+    roll1 = np.where(use1, u1, roll1_of_2)
+    roll2 = np.where(use1, roll2_of_1, u2)
+    tol = 1e-9
+    corner = (np.abs(roll1 - hi1) < tol) | (np.abs(roll2 - hi2) < tol)
+    return Separation(grid, gap, roll1, roll2, corner & np.isfinite(gap))
+
+
+def projected_misalignment_m(pair: Pair, condition: Condition, face_m):
+    """First-order projection onto the line of action (a check, not the method):
+    f_ma(z) = z (tan g_h sin a_w + tan g_v cos a_w)."""
+    aw = pair.operating_pressure_angle_rad
+    z = np.asarray(face_m, dtype=float)
+    return z * (math.tan(condition.horizontal_rad) * math.sin(aw) + math.tan(condition.vertical_rad) * math.cos(aw))
+
+
+def contact_pattern(sep: Separation, gap_tolerance_m: float = 1e-6) -> dict:
+    """Contact pattern of the unloaded mesh: where the gap is within a marking-compound
+    thickness of the first contact (default 1 um), over the face.
+
+    Returns the centre offset and width of the pattern (m, from mid-face) and an edge-contact flag
+    (the first contact lies in an end slice)."""
+    ste = sep.ste_m[:, None, None]
+    touching = np.isfinite(sep.gap_m) & (sep.gap_m - ste <= gap_tolerance_m)
+    face = sep.grid.face_m
+    covered = touching.any(axis=(0, 1))
+    first = sep.gap_m == ste
+    j_first = np.nonzero(first.any(axis=(0, 1)))[0]
+    half = 0.5 * sep.grid.face_step_m
+    if covered.any():
+        lo, hi = face[covered].min() - half, face[covered].max() + half
+    else:
+        lo = hi = 0.0
+    weights = np.where(first, 1.0, 0.0).sum(axis=(0, 1))
+    centre = float((weights * face).sum() / weights.sum()) if weights.sum() else 0.0
+    edge = bool(j_first.size and (j_first.min() == 0 or j_first.max() == face.size - 1))
+    return {"centre_offset_m": centre, "pattern_from_m": lo, "pattern_to_m": hi,
+            "pattern_width_m": hi - lo, "edge_contact": edge}
+
+
+def tca_table(sep: Separation, design_name: str, condition_name: str) -> pd.DataFrame:
+    """Tidy STE table: one row per mesh position."""
+    g = sep.grid
+    ste = sep.ste_m
+    k_first = np.argmin(sep.gap_m.min(axis=2), axis=1)
+    j_first = np.argmin(sep.gap_m[np.arange(ste.size), k_first], axis=1)
+    return pd.DataFrame({
+        "design": design_name,
+        "condition": condition_name,
+        "position": np.arange(ste.size),
+        "mesh_phase": g.mesh_phase,
+        "pinion_angle_rad": g.pinion_angle_rad,
+        "ste_um": ste * 1e6,
+        "contact_pair": g.pair_offset[k_first],
+        "contact_face_mm": g.face_m[j_first] * 1e3,
+        "contact_pinion_roll_mm": sep.pinion_roll_m[np.arange(ste.size), k_first, j_first] * 1e3,
+    })
+
+
+def tca_summary(sep: Separation) -> dict:
+    pattern = contact_pattern(sep)
+    ste = sep.ste_m
+    return {
+        "ste_pp_um": float((ste.max() - ste.min()) * 1e6),
+        "ste_mean_um": float(ste.mean() * 1e6),
+        "contact_centre_offset_mm": pattern["centre_offset_m"] * 1e3,
+        "contact_pattern_width_mm": pattern["pattern_width_m"] * 1e3,
+        "edge_contact": pattern["edge_contact"],
+    }
