@@ -1,0 +1,416 @@
+"""Loaded tooth contact analysis (LTCA) by influence coefficients.
+
+At every mesh position the contact problem along the candidate contact lines is solved exactly
+(Conry & Seireg 1973, ASME J. Eng. Ind. 95(4):1115):
+
+    C F + g - d = -s,   F >= 0,  s >= 0,  F s = 0,  sum F = F_n,
+
+with F the load of each face slice of each tooth pair (N), g the unloaded separation from the TCA
+(m, along the line of action), d the loaded transmission error (rigid approach, m), s the loaded
+separation. C is block diagonal over tooth pairs: the tooth bending/shear/foundation influence of
+both teeth across the face (``compliance``) plus the local contact influence of the elastic
+half-space (``contact.boussinesq_strip_matrix``), which depends on the Hertz half-widths and so on
+the loads: the solve iterates on it. Tooth pairs are independent bodies in this model; the coupling
+of neighbouring teeth through the rim is quantified in ``compliance`` and small for solid blanks.
+
+Each block is solved by an active set (points with positive load); with the blocks fixed the
+approach follows in closed form from the load balance,
+
+    d = (F_n + sum_k 1' C_k^-1 g_k) / (sum_k 1' C_k^-1 1),   F_k = C_k^-1 (d 1 - g_k),
+
+over the active points of every pair k. All mesh positions (and, in ``evaluate``, all assembly
+conditions) are solved together as one batch.
+
+Mesh stiffness (DESIGN.md section 3): secant K = F_n / (LTE - STE), split over the pairs as
+K_k = F_k / (LTE - STE) so that K = sum K_k (paper eqs. 3-4); tangent K_t = dF/dLTE from a second
+solve at F_n (1 + 1e-3). The secant value feeds the dynamics: with it the static solution of the
+dynamic model is exactly the LTE.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from . import contact
+from .compliance import ToothCompliance, build_tooth_compliance
+from .config import Condition, Design, Experiment, LTCASettings
+from .geometry import Pair, flank_deviation_m, pair_from_experiment
+from .tca import MeshGrid, Separation, mesh_grid, separation
+
+#: radius of the rounded tip edge used for the Hertz half-width of a corner contact
+TIP_EDGE_RADIUS_COEF = 0.02   # x module
+
+
+@dataclass(frozen=True)
+class LoadedState:
+    """Solution at every position: loads F[p, k, j] (N), approach (= LTE) d[p] (m), Hertz
+    half-widths b[p, k, j] (m) and the iterations used."""
+
+    loads_n: np.ndarray
+    lte_m: np.ndarray
+    half_width_m: np.ndarray
+    iterations: int
+
+
+def _solve_fixed_blocks(C, gap, active, total_load):
+    """Loads and approach for fixed compliance blocks and a fixed active set.
+
+    C[b, k, n, n], gap[b, k, n], active[b, k, n] (bool), total_load[b]. Inactive points get an
+    identity row and zero right-hand side, so the batched solve stays square.
+    """
+    a = active.astype(float)
+    eye = np.eye(C.shape[-1])
+    Ca = C * a[..., :, None] * a[..., None, :] + eye * (1.0 - a[..., :, None])
+    rhs = np.stack([a, np.where(active, gap, 0.0)], axis=-1)
+    sol = np.linalg.solve(Ca, rhs)
+    y, z = sol[..., 0], sol[..., 1]
+    d = (total_load + z.sum(axis=(1, 2))) / y.sum(axis=(1, 2))
+    loads = d[:, None, None] * y - z
+    return loads, d
+
+
+def _solve_packed(gap, bending, contact_fn, total, band_m, tol_m, max_iter):
+    """Active-set iteration on packed blocks (see solve_loaded_contact)."""
+    nb = gap.shape[0]
+    finite = np.isfinite(gap)
+    g = np.where(finite, gap, 0.0)
+    # start: the points within the expected approach of the first contact carry the load
+    first = np.where(finite, gap, np.inf).reshape(nb, -1).min(axis=1)
+    active = finite & (gap - first[:, None, None] <= band_m)
+    loads = np.where(active, 1.0, 0.0)
+    loads *= (total / loads.sum(axis=(1, 2)))[:, None, None]
+    d_old = np.full(nb, np.inf)
+    for it in range(1, max_iter + 1):
+        H, half_width = contact_fn(loads)
+        C = bending + H
+        new_loads, d = _solve_fixed_blocks(C, g, active, total)
+        negative = active & (new_loads < 0.0)
+        sep = g + np.einsum("bkij,bkj->bki", C, np.where(active, new_loads, 0.0)) - d[:, None, None]
+        entering = finite & ~active & (sep < -1e-3 * tol_m)
+        loads = np.where(active, np.maximum(new_loads, 0.0), 0.0)
+        settled = not negative.any() and not entering.any()
+        if settled and np.abs(d - d_old).max() < tol_m:
+            break
+        d_old = d
+        if not settled:
+            active = (active & ~negative) | entering
+            empty = ~active.reshape(nb, -1).any(axis=1)
+            if empty.any():   # never leave a position without contact
+                flat = np.where(finite, gap, np.inf).reshape(nb, -1)
+                act = active.reshape(nb, -1)
+                act[np.nonzero(empty)[0], flat[empty].argmin(axis=1)] = True
+                active = act.reshape(active.shape)
+    return loads, d, half_width, it
+
+
+def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, cutoff_m=np.inf,
+                         band_m=0.5e-6, tol_m=1e-12, max_iter=60):
+    """Solve the LTCA contact problem at a batch of positions (module docstring).
+
+    gap_m[b, k, n]: unloaded separations (+inf: cannot touch); bending_m_per_n[b, k, n, n]: tooth
+    influence blocks; contact_fn(loads, index) -> (H, half_width) for the packed pairs ``index``:
+    load-dependent local contact blocks; total_load_n: scalar or [b]. Points whose gap exceeds the
+    first contact by more than ``cutoff_m`` cannot be reached by the deflections and are dropped;
+    the pairs left are packed so that each position solves only the pairs that can touch. The
+    first active set holds the points within ``band_m`` (the expected approach) of the first
+    contact. Converged when the active set is stable and the approach changes by less than tol_m.
+    """
+    gap = np.array(gap_m, dtype=float)
+    nb, nk, nn = gap.shape
+    total = np.broadcast_to(np.asarray(total_load_n, dtype=float), (nb,)).copy()
+    first = np.where(np.isfinite(gap), gap, np.inf).reshape(nb, -1).min(axis=1)
+    gap[gap - first[:, None, None] > cutoff_m] = np.inf
+    reachable = np.isfinite(gap).any(axis=2)                       # [b, k]
+    width = int(reachable.sum(axis=1).max())
+    order = np.argsort(~reachable, axis=1, kind="stable")[:, :width]   # reachable pairs first
+    rows = np.arange(nb)[:, None]
+    packed_gap = np.where(reachable[rows, order][..., None], gap[rows, order], np.inf)
+    packed_bending = bending_m_per_n[rows, order]
+    loads_p, d, half_p, it = _solve_packed(packed_gap, packed_bending, lambda f: contact_fn(f, order),
+                                           total, band_m, tol_m, max_iter)
+    loads = np.zeros((nb, nk, nn))
+    half = np.zeros((nb, nk, nn))
+    loads[rows, order] = loads_p
+    half[rows, order] = half_p
+    return LoadedState(loads, d, half, it)
+
+
+class ContactModel:
+    """LTCA of one pair: geometry, cached compliance and the solver.
+
+    Build once per macro-geometry (``from_experiment``); ``analyse`` and ``evaluate`` then cost
+    only the contact solves.
+    """
+
+    def __init__(self, pair: Pair, youngs_modulus_pa: float, poisson_ratio: float,
+                 settings: LTCASettings, compliance: ToothCompliance, force_n: float):
+        self.pair = pair
+        self.settings = settings
+        self.compliance = compliance
+        self.force_n = force_n
+        self.youngs_modulus_pa, self.poisson_ratio = youngs_modulus_pa, poisson_ratio
+        self.e_star_pa = contact.contact_modulus_pa(youngs_modulus_pa, poisson_ratio)
+        self.grid: MeshGrid = mesh_grid(pair, settings.positions, settings.face_slices)
+        self._base: dict[tuple, Separation] = {}
+        self._tables: dict[str, tuple] = {}
+        self._reach: float | None = None
+
+    @classmethod
+    def from_experiment(cls, exp: Experiment, compliance: ToothCompliance | None = None) -> "ContactModel":
+        pair = pair_from_experiment(exp)
+        E, nu = exp.material.youngs_modulus_pa, exp.material.poisson_ratio
+        if compliance is None:
+            compliance = build_tooth_compliance(pair, E, nu, exp.ltca.face_slices)
+        force = exp.operating.pinion_torque_nm / pair.pinion.base_radius_m
+        return cls(pair, E, nu, exp.ltca, compliance, force)
+
+    # ---------------------------------------------------------------- separation
+    def base_separation(self, condition: Condition) -> Separation:
+        """3D separation of the unmodified flanks under a condition (cached)."""
+        key = (condition.horizontal_misalignment_deg, condition.vertical_misalignment_deg)
+        if key not in self._base:
+            self._base[key] = separation(self.pair, Design(), condition, self.grid)
+        return self._base[key]
+
+    def separation(self, design: Design, condition: Condition, exact: bool = False) -> Separation:
+        """Separation of the modified flanks.
+
+        exact: from the 3D modified surfaces (``tca.separation``). Otherwise by superposition:
+        the unmodified 3D separation plus the normal deviations of both flanks at the closest
+        points, which is exact to first order in the deviations (the closest points move by a
+        second-order amount); VALIDATION.md compares the two.
+        """
+        if exact:
+            return separation(self.pair, design, condition, self.grid)
+        base = self.base_separation(condition)
+        face = self.grid.face_m[None, None, :]
+        dev = flank_deviation_m(self.pair.pinion, design.pinion, base.pinion_roll_m, face) \
+            + flank_deviation_m(self.pair.gear, design.gear, base.gear_roll_m, face)
+        return Separation(base.grid, base.gap_m + dev, base.pinion_roll_m, base.gear_roll_m, base.corner)
+
+    # ---------------------------------------------------------------- solve
+    def _structure_table(self, name: str):
+        """Roll grid and structural blocks of one member: tooth influence minus the half-space
+        displacement at the depth of the tooth centre line (``contact`` module docstring: the
+        local term is then measured from the centre line, as the tooth compliance is)."""
+        if name not in self._tables:
+            member = self.pair.member(name)
+            roll = np.linspace(max(member.form_roll_length_m, 0.0), member.tip_roll_length_m, 65)
+            depth = member.centre_line_depth_m(roll)[:, None]
+            z, dz = self.grid.face_m, self.grid.face_step_m
+            blocks = self.compliance.interpolate(name, roll) - contact.halfspace_depth_matrix(
+                z, dz, depth, self.youngs_modulus_pa, self.poisson_ratio)
+            self._tables[name] = (roll, blocks)
+        return self._tables[name]
+
+    def structure_blocks(self, name: str, roll_m):
+        """Structural blocks (..., N, N) of a member at roll lengths, linear in roll."""
+        roll, blocks = self._structure_table(name)
+        x = np.clip((np.asarray(roll_m) - roll[0]) / (roll[1] - roll[0]), 0, roll.size - 1 - 1e-9)
+        i0 = np.floor(x).astype(int)
+        t = (x - i0)[..., None, None]
+        return (1 - t) * blocks[i0] + t * blocks[i0 + 1]
+
+    def _blocks(self, sep: Separation):
+        """Structural blocks of both teeth at each pair's mean contact roll, and the radius of
+        relative curvature at every point (a rounded tip edge at a corner contact)."""
+        finite = np.isfinite(sep.gap_m)
+        count = np.maximum(finite.sum(axis=2), 1)
+        roll1 = np.where(finite, sep.pinion_roll_m, 0.0).sum(axis=2) / count
+        roll2 = np.where(finite, sep.gear_roll_m, 0.0).sum(axis=2) / count
+        # pairs that cannot touch still need finite (unused) blocks: take a mid-profile roll
+        roll1 = np.where(finite.any(axis=2), roll1, 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m))
+        roll2 = np.where(finite.any(axis=2), roll2, self.pair.line_of_action_length_m - roll1)
+        bending = self.structure_blocks("pinion", roll1) + self.structure_blocks("gear", roll2)
+        r1, r2 = np.maximum(sep.pinion_roll_m, 1e-6), np.maximum(sep.gear_roll_m, 1e-6)
+        radius = r1 * r2 / (r1 + r2)
+        edge = TIP_EDGE_RADIUS_COEF * self.pair.pinion.module_m
+        radius = np.where(sep.corner, np.minimum(radius, edge), radius)
+        return bending, radius
+
+    @property
+    def reach_m(self) -> float:
+        """Largest gap the deflections can close: ten times the approach of one pair carrying
+        the whole load evenly over the face (bending only), plus 5 um."""
+        if self._reach is None:
+            mid = 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m)
+            B = self.structure_blocks("pinion", mid) + self.structure_blocks("gear", self.pair.line_of_action_length_m - mid)
+            self._single = self.force_n / np.linalg.solve(B, np.ones(B.shape[0])).sum()
+            self._reach = 10 * self._single + 5e-6
+        return self._reach
+
+    def _solve(self, gap, bending, radius, force):
+        reach = self.reach_m
+        return solve_loaded_contact(gap, bending, self._contact_fn(radius), force, reach, band_m=self._single)
+
+    def _contact_fn(self, radius_m):
+        """Load-dependent half-space blocks H(b) for the packed pairs (Hertz half-widths)."""
+        dz, n = self.grid.face_step_m, self.grid.face_m.size
+        log_beta, table = contact._strip_table(max(64, 1 << n.bit_length()))
+        table = table[:, :n]
+        lb0, dlb = log_beta[0], log_beta[1] - log_beta[0]
+        i, j = np.indices((n, n))
+        flat = j * n + np.abs(i - j)            # H[i, j] = G(b_j / dz, |i - j|)
+        scale = 1.0 / (np.pi * self.e_star_pa * dz)
+        w_floor = 1e-3 * self.force_n / (n * dz)   # unloaded slices: the width of a light load
+        rows = np.arange(radius_m.shape[0])[:, None]
+
+        def fn(loads, order):
+            w = np.maximum(loads / dz, w_floor)
+            b = contact.hertz_line_half_width_m(w, radius_m[rows, order], self.e_star_pa)
+            x = (np.log(np.clip(b / dz, 1e-4, 1e3)) - lb0) / dlb
+            i0 = np.clip(np.floor(x).astype(int), 0, log_beta.size - 2)
+            t = (x - i0)[..., None]
+            cols = (1 - t) * table[i0] + t * table[i0 + 1]          # [..., j, k]
+            return scale * cols.reshape(cols.shape[:-2] + (n * n,))[..., flat], b
+
+        return fn
+
+    def solve(self, sep: Separation, force_n: float | None = None) -> LoadedState:
+        force = self.force_n if force_n is None else force_n
+        bending, radius = self._blocks(sep)
+        return self._solve(sep.gap_m, bending, radius, force)
+
+    # ---------------------------------------------------------------- results
+    def analyse(self, design: Design, condition: Condition, design_name: str = "design",
+                condition_name: str = "condition", exact: bool = True) -> "LTCAResult":
+        """Full LTCA of one design under one condition: tidy tables and summary."""
+        sep = self.separation(design, condition, exact=exact)
+        state = self.solve(sep)
+        tangent = self.solve(sep, self.force_n * (1 + 1e-3))
+        return LTCAResult.build(self, sep, state, tangent, design_name, condition_name)
+
+    def evaluate(self, design: Design, conditions: dict[str, Condition]) -> pd.DataFrame:
+        """Fast path for the optimiser: PPLTE and contact figures per condition, all conditions
+        solved in one batch (superposed separation)."""
+        seps = [self.separation(design, c) for c in conditions.values()]
+        gap = np.concatenate([s.gap_m for s in seps])
+        blocks = [self._blocks(s) for s in seps]
+        bending = np.concatenate([b for b, _ in blocks])
+        radius = np.concatenate([r for _, r in blocks])
+        state = self._solve(gap, bending, radius, self.force_n)
+        n = self.grid.pinion_angle_rad.size
+        rows = []
+        for i, name in enumerate(conditions):
+            sl = slice(i * n, (i + 1) * n)
+            lte, ste = state.lte_m[sl], seps[i].ste_m
+            loads = state.loads_n[sl]
+            rows.append({
+                "condition": name,
+                "pplte_um": float(np.ptp(lte) * 1e6),
+                "pplte_elastic_um": float(np.ptp(lte - ste) * 1e6),
+                "max_contact_pressure_mpa": float(_pressure_pa(loads, state.half_width_m[sl], self.grid.face_step_m).max() * 1e-6),
+                "max_pair_load_n": float(loads.sum(axis=2).max()),
+                "effective_contact_ratio": _effective_contact_ratio(loads),
+                "mean_mesh_stiffness_n_per_m": float(np.mean(self.force_n / np.maximum(lte - ste, 1e-15))),
+            })
+        return pd.DataFrame(rows)
+
+
+def _pressure_pa(loads, half_width, dz):
+    """Hertz line pressure of each slice, p0 = 2 w / (pi b) (zero where unloaded)."""
+    loaded = loads > 0
+    return np.divide(2.0 * loads / dz, np.pi * half_width, out=np.zeros_like(loads), where=loaded)
+
+
+def _effective_contact_ratio(loads) -> float:
+    """Mean number of loaded tooth pairs over the mesh cycle (the loaded contact ratio)."""
+    per_pair = loads.sum(axis=-1)
+    return float((per_pair > 1e-6 * per_pair.sum(axis=-1, keepdims=True)).sum(axis=-1).mean())
+
+
+@dataclass
+class LTCAResult:
+    lte: pd.DataFrame
+    load_distribution: pd.DataFrame
+    summary: dict
+
+    @classmethod
+    def build(cls, model: ContactModel, sep: Separation, state: LoadedState, tangent: LoadedState,
+              design_name: str, condition_name: str) -> "LTCAResult":
+        grid = model.grid
+        n_pos, n_pair, n_face = sep.gap_m.shape
+        ste = sep.ste_m
+        lte = state.lte_m
+        elastic = np.maximum(lte - ste, 1e-15)
+        pair_load = state.loads_n.sum(axis=2)
+        d_lte = np.maximum(tangent.lte_m - lte, 1e-18)
+        d_force = model.force_n * 1e-3
+        k_tan_pair = (tangent.loads_n.sum(axis=2) - pair_load) / d_lte[:, None]
+        pressure = _pressure_pa(state.loads_n, state.half_width_m, grid.face_step_m)
+        lte_rows = {
+            "design": design_name,
+            "condition": condition_name,
+            "position": np.arange(n_pos),
+            "mesh_phase": grid.mesh_phase,
+            "pinion_angle_rad": grid.pinion_angle_rad,
+            "lte_um": lte * 1e6,
+            "ste_um": ste * 1e6,
+            "pairs_in_contact": (pair_load > 1e-6 * model.force_n).sum(axis=1),
+            "stiffness_secant_n_per_m": model.force_n / elastic,
+            "stiffness_tangent_n_per_m": d_force / d_lte,
+            "max_pressure_mpa": pressure.max(axis=(1, 2)) * 1e-6,
+        }
+        for k, off in enumerate(grid.pair_offset):
+            lte_rows[f"load_pair{off:+d}_n"] = pair_load[:, k]
+            lte_rows[f"stiffness_secant_pair{off:+d}_n_per_m"] = pair_load[:, k] / elastic
+            lte_rows[f"stiffness_tangent_pair{off:+d}_n_per_m"] = k_tan_pair[:, k]
+        lte_df = pd.DataFrame(lte_rows)
+
+        p_idx, k_idx, j_idx = np.meshgrid(np.arange(n_pos), np.arange(n_pair), np.arange(n_face), indexing="ij")
+        loaded = state.loads_n > 0
+        dist = pd.DataFrame({
+            "design": design_name,
+            "condition": condition_name,
+            "position": p_idx[loaded],
+            "pair": grid.pair_offset[k_idx[loaded]],
+            "face_slice": j_idx[loaded],
+            "face_mm": grid.face_m[j_idx[loaded]] * 1e3,
+            "pinion_roll_mm": sep.pinion_roll_m[loaded] * 1e3,
+            "gear_roll_mm": sep.gear_roll_m[loaded] * 1e3,
+            "load_intensity_n_per_mm": state.loads_n[loaded] / (grid.face_step_m * 1e3),
+            "pressure_mpa": pressure[loaded] * 1e-6,
+            "half_width_mm": state.half_width_m[loaded] * 1e3,
+            "corner_contact": sep.corner[loaded],
+        })
+        face_loaded = loaded.any(axis=(0, 1))
+        half = 0.5 * grid.face_step_m
+        balance = np.abs(state.loads_n.sum(axis=(1, 2)) - model.force_n).max() / model.force_n
+        summary = {
+            "pplte_um": float(np.ptp(lte) * 1e6),
+            "pplte_elastic_um": float(np.ptp(lte - ste) * 1e6),
+            "ste_pp_um": float(np.ptp(ste) * 1e6),
+            "mean_lte_um": float(lte.mean() * 1e6),
+            "mean_mesh_stiffness_n_per_m": float(lte_df["stiffness_secant_n_per_m"].mean()),
+            "mean_tangent_stiffness_n_per_m": float(lte_df["stiffness_tangent_n_per_m"].mean()),
+            "max_contact_pressure_mpa": float(pressure.max() * 1e-6),
+            "max_pair_load_n": float(pair_load.max()),
+            "effective_contact_ratio": _effective_contact_ratio(state.loads_n),
+            "corner_contact": bool((loaded & sep.corner).any()),
+            "pattern_from_mm": float((grid.face_m[face_loaded].min() - half) * 1e3) if face_loaded.any() else 0.0,
+            "pattern_to_mm": float((grid.face_m[face_loaded].max() + half) * 1e3) if face_loaded.any() else 0.0,
+            "load_balance_error": float(balance),
+            "solver_iterations": state.iterations,
+        }
+        return cls(lte_df, dist, summary)
+
+
+def run_experiment(exp: Experiment, design_names=None, model: ContactModel | None = None):
+    """LTCA of the named designs (default all) under every condition: (lte, distribution,
+    summary) tidy tables and the elapsed time."""
+    start = time.perf_counter()
+    model = model or ContactModel.from_experiment(exp)
+    names = list(exp.designs) if design_names is None else list(design_names)
+    lte, dist, summ = [], [], []
+    for dname in names:
+        for cname, cond in exp.conditions.items():
+            res = model.analyse(exp.designs[dname], cond, dname, cname)
+            lte.append(res.lte)
+            dist.append(res.load_distribution)
+            summ.append({"design": dname, "condition": cname, **res.summary})
+    return pd.concat(lte, ignore_index=True), pd.concat(dist, ignore_index=True), pd.DataFrame(summ), time.perf_counter() - start
