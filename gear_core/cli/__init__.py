@@ -1,0 +1,62 @@
+"""The `gearcore` command (DESIGN.md section 5).
+
+One module per subcommand group under ``gear_core.cli``; each defines ``register(subparsers)``
+which adds its parsers and sets ``func`` (called with the parsed arguments, returns the exit
+code). Modules listed in :data:`MODULES` are imported when they exist, so they can land one by
+one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .common import fail
+
+#: Subcommand modules, in the order they appear in ``gearcore --help``.
+MODULES = ("geometry", "contact", "optimize", "dynamics", "rig")
+
+
+def available_modules() -> list:
+    found = []
+    for name in MODULES:
+        qualified = f"{__name__}.{name}"
+        try:
+            found.append(importlib.import_module(qualified))
+        except ModuleNotFoundError as err:
+            if err.name != qualified:   # the module exists but one of its imports is missing
+                raise
+    return found
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        ver = version("gearcore")
+    except PackageNotFoundError:
+        ver = "unknown"
+    parser = argparse.ArgumentParser(
+        prog="gearcore",
+        description="Spur gear micro-geometry: geometry, contact analysis, optimisation, dynamics, test rig.",
+    )
+    parser.add_argument("--version", action="version", version=f"gearcore {ver}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for module in available_modules():
+        module.register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, OSError) as err:   # ConfigError, GeometryError, StoreError, ...
+        return fail(err)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,64 @@
+"""`gearcore geometry` through `python -m gear_core` in a subprocess."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "gear_core", *map(str, args)], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+def test_geometry_json_has_the_design_keys():
+    res = run("geometry", EXPERIMENT, "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)            # exactly one JSON object
+    for key in ("center_distance_mm", "operating_pressure_angle_deg", "base_pitch_mm", "contact_ratio",
+                "path_of_contact_mm"):
+        assert isinstance(out["pair"][key], float)
+    for member in ("pinion", "gear"):
+        for key in ("pitch_diameter_mm", "base_diameter_mm", "tip_diameter_mm", "root_diameter_mm",
+                    "form_diameter_mm"):
+            assert isinstance(out[member][key], float)
+    assert out["pair"]["center_distance_mm"] == pytest.approx(39.0)
+    assert out["pinion"]["pitch_diameter_mm"] == pytest.approx(20.0)
+    assert out["gear"]["tip_diameter_mm"] == pytest.approx(60.0)
+
+
+def test_geometry_human_summary():
+    res = run("geometry", EXPERIMENT)
+    assert res.returncode == 0, res.stderr
+    assert "contact_ratio" in res.stdout and "pinion" in res.stdout
+    with pytest.raises(json.JSONDecodeError):
+        json.loads(res.stdout)
+
+
+@pytest.mark.parametrize("old,new,names", [
+    ("teeth = 20", "teeth = 3", "pinion.teeth"),
+    ("module_mm = 1.0", "module_mm = 1.0\nmodul_mm = 2.0", "rack.modul_mm"),
+    ("center_distance_mm = 39.0", "center_distance_mm = 38.0", "center_distance_mm"),
+])
+def test_bad_file_exits_2_with_one_line_naming_the_key(tmp_path, old, new, names):
+    bad = tmp_path / "bad.toml"
+    text = EXPERIMENT.read_text()
+    assert old in text
+    bad.write_text(text.replace(old, new, 1))
+    res = run("geometry", bad, "--json")
+    assert res.returncode == 2
+    assert res.stdout == ""
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1, res.stderr
+    assert names in lines[0] and str(bad) in lines[0]
+
+
+def test_missing_file_exits_2(tmp_path):
+    res = run("geometry", tmp_path / "nope.toml")
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1
+    assert "nope.toml" in res.stderr
