@@ -1,0 +1,304 @@
+"""Campaign processing: RMS per speed, speed-frequency map, rig resonance bands, peaks.
+
+Per recording and channel (paper section 5): detrend, band-pass (``RigSettings.filter``: 'fft'
+mask or zero-phase 'butterworth', band ``band_hz``), RMS of the filtered acceleration; a Welch
+PSD for the speed-frequency map (the paper's Figure 16); optional mesh-order band RMS.
+
+Per campaign: RMS over speed per design and channel, the rig's fixed-frequency resonance bands
+(``detect_resonance_bands``), the speeds whose mesh frequency f_m = z_1 n / 60 falls in such a band
+(flag ``in_resonance_band``), the peak RMS and its speed per design, and the reduction of each
+design against ``original``: 100 (1 - peak_d / peak_original). The paper reports 29.35 -> 10.53,
+64.1 percent (section 5.2); ``PAPER_REFERENCE`` keeps those numbers for side-by-side tables.
+
+The design-level curve combines channels by their quadratic mean, sqrt(mean_c rms_c^2) (equal to
+the channel itself when there is one); per-channel peaks are reported as well.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import ndimage
+from scipy import signal as _sig
+
+from . import signals as S
+from .recordings import Recording, Rejection, iter_campaign
+from .settings import RigSettings
+
+__all__ = [
+    "PAPER_REFERENCE",
+    "CampaignResult",
+    "process_recording",
+    "process_recordings",
+    "process_campaign",
+    "detect_resonance_bands",
+    "flag_resonance_speeds",
+    "design_curve",
+    "design_peaks",
+]
+
+PAPER_REFERENCE = {"peak_rms_original": 29.35, "peak_rms_optimum": 10.53, "reduction_percent": 64.1,
+                   "source": "paper section 5.2, Figure 15"}
+
+RMS_COLUMNS = ["design", "channel", "speed_rpm", "torque_nm", "file", "segment", "rms_mps2",
+               "mesh_frequency_hz", "synthetic"]
+MAP_COLUMNS = ["design", "channel", "speed_rpm", "file", "segment", "frequency_hz", "psd_mps2_sq_per_hz"]
+BAND_COLUMNS = ["channel", "frequency_hz", "low_hz", "high_hz", "prominence_db"]
+
+
+def process_recording(rec: Recording, settings: RigSettings, *, spectrum: bool = True):
+    """(rms rows, spectrum (frequency_hz, channel names, psd matrix) or None, order rows) for one
+    recording; all channels are filtered at once."""
+    names = list(rec.channels)
+    X = np.vstack([rec.channels[c] for c in names])
+    fs = rec.sample_rate_hz
+    y = S.filter_signal(X, fs, settings.band_hz, settings.filter, settings.filter_order)
+    r = S.rms(y)
+    fm = np.nan if settings.pinion_teeth is None else float(S.mesh_frequency_hz(rec.speed_rpm, settings.pinion_teeth))
+    base = dict(design=rec.design, speed_rpm=rec.speed_rpm, torque_nm=rec.torque_nm, file=rec.file,
+                segment=rec.segment)
+    rows = [dict(base, channel=c, rms_mps2=float(v), mesh_frequency_hz=fm, synthetic=rec.synthetic)
+            for c, v in zip(names, r)]
+    orders = []
+    if settings.orders and settings.pinion_teeth is not None:
+        for c, x in zip(names, X):
+            for k, v in S.order_band_rms(x, fs, rec.speed_rpm, settings.pinion_teeth, settings.orders,
+                                         settings.order_half_width).items():
+                orders.append(dict(base, channel=c, order=k, rms_mps2=v))
+    mp = None
+    if spectrum:
+        f, p = S.spectrum_psd(X, fs, settings.resolution_hz)
+        mp = (f, names, p)
+    return rows, mp, orders
+
+
+@dataclass
+class CampaignResult:
+    rms: pd.DataFrame
+    speed_frequency_map: pd.DataFrame
+    resonance_bands: pd.DataFrame
+    order_rms: pd.DataFrame
+    rejected: list[Rejection] = field(default_factory=list)
+    settings: RigSettings = field(default_factory=RigSettings)
+    folder: str = ""
+
+    def peaks(self) -> pd.DataFrame:
+        return design_peaks(self.rms)
+
+    def summary(self) -> dict:
+        """The ``gearcore rig process --json`` object (DESIGN.md section 5)."""
+        runs = []
+        if len(self.rms):
+            for (file, seg), g in self.rms.groupby(["file", "segment"], sort=False):
+                run = {"file": file, "design": g["design"].iloc[0], "speed_rpm": float(g["speed_rpm"].iloc[0]),
+                       "rms_mps2": {c: float(v) for c, v in zip(g["channel"], g["rms_mps2"])}}
+                if seg:
+                    run["segment"] = int(seg)
+                if "in_resonance_band" in g:
+                    run["in_resonance_band"] = bool(g["in_resonance_band"].iloc[0])
+                runs.append(run)
+        designs = {}
+        pk = self.peaks()
+        for d, g in pk.groupby("design", sort=False):
+            comb = g[g["channel"] == "combined"].iloc[0]
+            designs[d] = {
+                "peak_rms_mps2": float(comb["peak_rms_mps2"]), "peak_speed_rpm": float(comb["peak_speed_rpm"]),
+                "reduction_vs_original_percent": _nan_to_none(comb["reduction_vs_original_percent"]),
+                "n_speeds": int(comb["n_speeds"]),
+                "channels": {r["channel"]: {"peak_rms_mps2": float(r["peak_rms_mps2"]),
+                                            "peak_speed_rpm": float(r["peak_speed_rpm"])}
+                             for _, r in g.iterrows() if r["channel"] != "combined"},
+            }
+        s = self.settings
+        return {
+            "folder": self.folder,
+            "synthetic": bool(len(self.rms) and self.rms["synthetic"].any()),
+            "filter": s.filter, "band_hz": list(s.band_hz),
+            "n_recordings": len(runs),
+            "runs": runs,
+            "designs": designs,
+            "resonance_bands": [{k: (float(v) if k != "channel" else v) for k, v in r.items()}
+                                for r in self.resonance_bands.to_dict("records")],
+            "rejected": [r.as_dict() for r in self.rejected],
+            "paper_reference": PAPER_REFERENCE,
+        }
+
+
+def _nan_to_none(v):
+    v = float(v)
+    return None if not np.isfinite(v) else v
+
+
+def process_recordings(items, settings: RigSettings, *, folder: str = "") -> CampaignResult:
+    """Process an iterable of Recording / Rejection (e.g. ``iter_campaign``) one at a time."""
+    rows, orders, rejected, meta, specs = [], [], [], [], []
+    for x in items:
+        if isinstance(x, Rejection):
+            rejected.append(x)
+            continue
+        r, sp, o = process_recording(x, settings)
+        rows += r
+        orders += o
+        meta.append((x.design, x.speed_rpm, x.file, x.segment))
+        specs.append(sp)
+    rms = pd.DataFrame(rows, columns=RMS_COLUMNS)
+    mp = _map_frame(meta, specs)
+    bands = _detect_bands(_channel_matrices(meta, specs), band_hz=settings.band_hz)
+    rms = flag_resonance_speeds(rms, bands)
+    order_df = pd.DataFrame(orders, columns=["design", "speed_rpm", "torque_nm", "file", "segment", "channel",
+                                             "order", "rms_mps2"])
+    return CampaignResult(rms=rms, speed_frequency_map=mp, resonance_bands=bands, order_rms=order_df,
+                          rejected=rejected, settings=settings, folder=str(folder))
+
+
+def _map_frame(meta, specs) -> pd.DataFrame:
+    """Tidy speed-frequency map from per-recording (f, channels, psd) tuples, built in one go."""
+    if not specs:
+        return pd.DataFrame(columns=MAP_COLUMNS)
+    reps = np.array([len(names) * len(f) for f, names, _ in specs])
+
+    def cat(values, reps):
+        cats = list(dict.fromkeys(values))
+        codes = np.array([cats.index(v) for v in values]) if len(cats) < 64 else \
+            np.array(pd.Index(cats).get_indexer(values))
+        return pd.Categorical.from_codes(np.repeat(codes, reps), categories=cats)
+
+    cols = {"design": cat([m[0] for m in meta], reps),
+            "speed_rpm": np.repeat(np.array([m[1] for m in meta], dtype=float), reps),
+            "file": cat([m[2] for m in meta], reps),
+            "segment": np.repeat(np.array([m[3] for m in meta], dtype=np.int32), reps)}
+    ch_vals = [c for f, names, _ in specs for c in names]
+    ch_reps = np.array([len(f) for f, names, _ in specs for _ in names])
+    cols["channel"] = cat(ch_vals, ch_reps)
+    cols["frequency_hz"] = np.concatenate([np.tile(f, len(names)) for f, names, _ in specs])
+    cols["psd_mps2_sq_per_hz"] = np.concatenate([p.ravel() for _, _, p in specs])
+    return pd.DataFrame(cols)[MAP_COLUMNS]
+
+
+def _channel_matrices(meta, specs) -> dict:
+    """{channel: (frequency_hz, speeds, psd matrix rows = recordings)} for recordings sharing a grid."""
+    out: dict = {}
+    for (d, sp, file, seg), (f, names, p) in zip(meta, specs):
+        for name, row in zip(names, p):
+            e = out.setdefault(name, {"f": f, "speeds": [], "rows": []})
+            if len(e["f"]) == len(f) and np.allclose(e["f"], f):
+                e["speeds"].append(sp)
+                e["rows"].append(row)
+    return {k: (v["f"], np.array(v["speeds"]), np.array(v["rows"])) for k, v in out.items()}
+
+
+def process_campaign(folder, settings: RigSettings | None = None, *, move_rejected: bool = True) -> CampaignResult:
+    """Import (streaming, one file at a time), validate and process a campaign folder."""
+    settings = settings or RigSettings()
+    return process_recordings(iter_campaign(folder, settings, move_rejected=move_rejected), settings,
+                              folder=Path(folder).name)
+
+
+def detect_resonance_bands(speed_frequency_map: pd.DataFrame, *, band_hz=None, min_prominence_db: float = 6.0,
+                           baseline_hz: float = 3000.0, min_speeds: int = 3) -> pd.DataFrame:
+    """Fixed-frequency bands (rig resonances) in a speed-frequency map, per channel.
+
+    Mesh-order lines move with speed (rays f = k z n / 60) while a structural resonance of the
+    tester stays at one frequency (a vertical band). For each channel: take log10 PSD per
+    recording, remove each recording's median level (speed-dependent overall level), take the
+    median over recordings at every frequency (a ray crosses a given frequency at few speeds, so
+    the median ignores it), subtract a running median over ``baseline_hz`` (spectral tilt), and
+    keep peaks more prominent than ``min_prominence_db``; the band is the peak's width at half
+    prominence. Needs at least ``min_speeds`` distinct speeds.
+    """
+    mats = {}
+    if len(speed_frequency_map):
+        for ch, g in speed_frequency_map.groupby("channel", sort=True, observed=True):
+            piv = g.pivot_table(index=["file", "segment"], columns="frequency_hz", values="psd_mps2_sq_per_hz",
+                                aggfunc="first", observed=True)
+            sp = g.groupby(["file", "segment"], observed=True)["speed_rpm"].first().reindex(piv.index)
+            mats[ch] = (piv.columns.to_numpy(float), sp.to_numpy(float), piv.to_numpy(float))
+    return _detect_bands(mats, band_hz=band_hz, min_prominence_db=min_prominence_db, baseline_hz=baseline_hz,
+                         min_speeds=min_speeds)
+
+
+def _detect_bands(mats: dict, *, band_hz=None, min_prominence_db: float = 6.0, baseline_hz: float = 3000.0,
+                  min_speeds: int = 3) -> pd.DataFrame:
+    out = []
+    for ch in sorted(mats):
+        f, speeds, P = mats[ch]
+        if len(np.unique(speeds)) < min_speeds:
+            continue
+        keep = f > 0
+        if band_hz is not None:
+            keep &= (f >= band_hz[0]) & (f <= band_hz[1])
+        f = f[keep]
+        if len(f) < 8:
+            continue
+        L = np.log10(np.maximum(P[:, keep], 1e-300))
+        L -= np.median(L, axis=1, keepdims=True)
+        prof = 10.0 * np.median(L, axis=0)                   # dB
+        df_hz = float(np.median(np.diff(f)))
+        w = max(3, int(baseline_hz / df_hz) | 1)
+        ex = prof - ndimage.median_filter(prof, size=w, mode="nearest")
+        pk, props = _sig.find_peaks(ex, prominence=min_prominence_db)
+        if not pk.size:
+            continue
+        wid = _sig.peak_widths(ex, pk, rel_height=0.5)
+        idx = np.arange(len(f))
+        for i, p in enumerate(pk):
+            out.append({"channel": str(ch), "frequency_hz": float(f[p]),
+                        "low_hz": float(np.interp(wid[2][i], idx, f)), "high_hz": float(np.interp(wid[3][i], idx, f)),
+                        "prominence_db": float(props["prominences"][i])})
+    return pd.DataFrame(out, columns=BAND_COLUMNS)
+
+
+def flag_resonance_speeds(rms: pd.DataFrame, bands: pd.DataFrame, orders=(1,)) -> pd.DataFrame:
+    """Add ``in_resonance_band``: the mesh frequency (times each of ``orders``) lies in a band of
+    any channel. False where the mesh frequency is unknown."""
+    rms = rms.copy()
+    fm = rms["mesh_frequency_hz"].to_numpy(dtype=float)
+    flag = np.zeros(len(rms), dtype=bool)
+    for lo, hi in bands[["low_hz", "high_hz"]].to_numpy(dtype=float) if len(bands) else []:
+        for k in orders:
+            flag |= (k * fm >= lo) & (k * fm <= hi)
+    rms["in_resonance_band"] = flag
+    return rms
+
+
+def design_curve(rms: pd.DataFrame, channel: str | None = None) -> pd.DataFrame:
+    """RMS over speed per design: one channel, or (None) the quadratic mean over channels.
+    Columns design, speed_rpm, rms_acceleration_mps2, in_resonance_band (if present)."""
+    df = rms if channel is None else rms[rms["channel"] == channel]
+    if channel is None:
+        df = df.assign(_sq=df["rms_mps2"] ** 2)
+        agg = {"_sq": "mean"}
+    else:
+        agg = {"rms_mps2": "mean"}
+    if "in_resonance_band" in df:
+        agg["in_resonance_band"] = "any"
+    g = df.groupby(["design", "speed_rpm"], sort=True).agg(agg).reset_index()
+    if channel is None:
+        g["rms_acceleration_mps2"] = np.sqrt(g.pop("_sq"))
+    else:
+        g["rms_acceleration_mps2"] = g.pop("rms_mps2")
+    cols = ["design", "speed_rpm", "rms_acceleration_mps2"] + (["in_resonance_band"] if "in_resonance_band" in g else [])
+    return g[cols]
+
+
+def design_peaks(rms: pd.DataFrame, reference_design: str = "original") -> pd.DataFrame:
+    """Peak RMS and its speed per design and channel (plus channel 'combined', the quadratic mean
+    over channels), and the reduction against ``reference_design``: 100 (1 - peak / peak_ref)."""
+    rows = []
+    if len(rms) == 0:
+        return pd.DataFrame(columns=["design", "channel", "peak_rms_mps2", "peak_speed_rpm", "n_speeds",
+                                     "reduction_vs_original_percent"])
+    curves = [("combined", design_curve(rms))] + [(c, design_curve(rms, c)) for c in sorted(rms["channel"].unique())]
+    for ch, cur in curves:
+        for d, g in cur.groupby("design", sort=False):
+            i = int(np.argmax(g["rms_acceleration_mps2"].to_numpy()))
+            rows.append({"design": d, "channel": ch, "peak_rms_mps2": float(g["rms_acceleration_mps2"].iloc[i]),
+                         "peak_speed_rpm": float(g["speed_rpm"].iloc[i]), "n_speeds": len(g)})
+    pk = pd.DataFrame(rows)
+    ref = pk[pk["design"] == reference_design].set_index("channel")["peak_rms_mps2"]
+    pk["reduction_vs_original_percent"] = [
+        100.0 * (1.0 - p / ref[c]) if (c in ref.index and d != reference_design) else np.nan
+        for d, c, p in zip(pk["design"], pk["channel"], pk["peak_rms_mps2"])]
+    return pk

@@ -1,0 +1,108 @@
+"""Test vs simulation: normalised RMS curves per design (paper Figure 17) and their metrics.
+
+Both curves are normalised the same way (``normalise``): each by its own maximum ('max'), or by
+its value at ``reference_speed_rpm`` ('reference_speed', linear interpolation). The simulation is
+a tidy table (design, condition, speed_rpm, rms_acceleration_mps2) from gear_core.dynamics,
+condition 'ideal' by default, interpolated onto the test speeds inside its own speed range.
+
+Metrics per design: peak speeds of test and simulation and their difference; the peak reduction
+against the reference design ('original') in test and in simulation, 100 (1 - peak / peak_ref);
+the Pearson correlation of the two normalised curves on all common speeds and on the speeds whose
+mesh frequency is outside the rig resonance bands (``in_resonance_band`` False).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .campaign import design_curve
+from .settings import RigDataError
+
+__all__ = ["normalise_curve", "compare_with_simulation", "SIM_COLUMNS"]
+
+SIM_COLUMNS = ["design", "condition", "speed_rpm", "rms_acceleration_mps2"]
+
+
+def normalise_curve(speed_rpm, values, method: str = "max", reference_speed_rpm: float | None = None) -> np.ndarray:
+    """values / max(values), or values / values(reference_speed_rpm) (linear interpolation)."""
+    v = np.asarray(values, dtype=float)
+    if method == "max":
+        den = np.nanmax(v)
+    elif method == "reference_speed":
+        if reference_speed_rpm is None:
+            raise RigDataError("normalise = 'reference_speed' needs reference_speed_rpm")
+        sp = np.asarray(speed_rpm, dtype=float)
+        o = np.argsort(sp)
+        den = float(np.interp(reference_speed_rpm, sp[o], v[o]))
+    else:
+        raise RigDataError(f"rig.normalise: unknown value {method!r} (use 'max' or 'reference_speed')")
+    if not np.isfinite(den) or den == 0:
+        raise RigDataError("cannot normalise: the reference value is zero or undefined")
+    return v / den
+
+
+def _corr(a, b) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if len(a) < 3 or np.std(a) == 0 or np.std(b) == 0:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def compare_with_simulation(test_rms: pd.DataFrame, simulation: pd.DataFrame, *, condition: str = "ideal",
+                            normalise: str = "max", reference_speed_rpm: float | None = None,
+                            channel: str | None = None, reference_design: str = "original"):
+    """(curves, metrics) DataFrames.
+
+    test_rms: ``CampaignResult.rms`` (per channel; ``channel`` None = quadratic mean over channels).
+    curves: design, source ('test' | 'simulation'), speed_rpm, rms_acceleration_mps2, normalised,
+    in_resonance_band. metrics: one row per design present in both.
+    """
+    missing = [c for c in SIM_COLUMNS if c not in simulation.columns]
+    if missing:
+        raise RigDataError(f"simulation table: missing column(s) {', '.join(missing)}")
+    sim = simulation[simulation["condition"] == condition]
+    if sim.empty:
+        raise RigDataError(f"simulation table: no rows for condition {condition!r}")
+    test = design_curve(test_rms, channel)
+    if "in_resonance_band" not in test:
+        test["in_resonance_band"] = False
+    curves, metrics = [], []
+    peaks = {}
+    for d, gt in test.groupby("design", sort=False):
+        gs = sim[sim["design"] == d].sort_values("speed_rpm")
+        if gs.empty:
+            continue
+        sp_t = gt["speed_rpm"].to_numpy(float)
+        v_t = gt["rms_acceleration_mps2"].to_numpy(float)
+        res = gt["in_resonance_band"].to_numpy(bool)
+        sp_s = gs["speed_rpm"].to_numpy(float)
+        v_s = gs["rms_acceleration_mps2"].to_numpy(float)
+        n_t = normalise_curve(sp_t, v_t, normalise, reference_speed_rpm)
+        n_s = normalise_curve(sp_s, v_s, normalise, reference_speed_rpm)
+        curves.append(pd.DataFrame({"design": d, "source": "test", "speed_rpm": sp_t, "rms_acceleration_mps2": v_t,
+                                    "normalised": n_t, "in_resonance_band": res}))
+        curves.append(pd.DataFrame({"design": d, "source": "simulation", "speed_rpm": sp_s,
+                                    "rms_acceleration_mps2": v_s, "normalised": n_s, "in_resonance_band": False}))
+        inside = (sp_t >= sp_s.min()) & (sp_t <= sp_s.max())
+        n_si = np.interp(sp_t, sp_s, n_s)
+        it, is_ = int(np.argmax(v_t)), int(np.argmax(v_s))
+        peaks[d] = (v_t[it], v_s[is_])
+        metrics.append({
+            "design": d, "condition": condition, "normalise": normalise,
+            "peak_speed_test_rpm": float(sp_t[it]), "peak_speed_simulation_rpm": float(sp_s[is_]),
+            "peak_speed_difference_rpm": float(sp_t[it] - sp_s[is_]),
+            "peak_rms_test_mps2": float(v_t[it]), "peak_rms_simulation_mps2": float(v_s[is_]),
+            "correlation": _corr(n_t[inside], n_si[inside]),
+            "correlation_excluding_resonance": _corr(n_t[inside & ~res], n_si[inside & ~res]),
+            "n_speeds": int(inside.sum()), "n_speeds_in_resonance": int((inside & res).sum()),
+        })
+    m = pd.DataFrame(metrics)
+    if len(m):
+        ref = peaks.get(reference_design)
+        m["peak_reduction_test_percent"] = [
+            100 * (1 - peaks[d][0] / ref[0]) if ref and d != reference_design else np.nan for d in m["design"]]
+        m["peak_reduction_simulation_percent"] = [
+            100 * (1 - peaks[d][1] / ref[1]) if ref and d != reference_design else np.nan for d in m["design"]]
+    c = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(
+        columns=["design", "source", "speed_rpm", "rms_acceleration_mps2", "normalised", "in_resonance_band"])
+    return c, m

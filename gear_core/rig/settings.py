@@ -1,0 +1,84 @@
+"""Processing settings of a test-rig campaign (from ``[rig]`` and friends in the experiment file)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+__all__ = ["RigDataError", "RigSettings", "KNOWN_EXTRA_DESIGNS"]
+
+#: designs that later stages create and that are therefore valid in a manifest even though the
+#: experiment file does not list them (the optimiser writes ``optimum``, DESIGN.md section 4).
+KNOWN_EXTRA_DESIGNS = ("optimum",)
+
+
+class RigDataError(ValueError):
+    """Bad test-rig input: the message names the file (and line / column) and what is wrong."""
+
+
+@dataclass(frozen=True)
+class RigSettings:
+    """How a campaign is validated and processed.
+
+    band_hz, filter, filter_order, normalise, reference_speed_rpm
+        as ``[rig]`` in the experiment file (band-pass, 'fft' mask or zero-phase 'butterworth').
+    pinion_teeth
+        z_1 for the mesh frequency f_m = z_1 n / 60 (mesh-order rays, order bands, flags of the
+        speeds whose mesh frequency falls in a rig resonance). None: not known (no config).
+    speed_range_rpm
+        (low, high) accepted speeds; recordings outside are rejected. From the dynamics sweep,
+        widened by half a step each side. None: no check.
+    designs
+        accepted design names (None: any).
+    resolution_hz
+        frequency resolution of the speed-frequency map; a recording (or run-up segment) must
+        last at least 1 / resolution_hz.
+    orders, order_half_width
+        optional mesh-order bands [(k - w) f_m, (k + w) f_m] whose RMS is reported too.
+    tach_pulses_per_rev
+        pulses per pinion revolution of a ``tach`` column (run-up recordings).
+    """
+
+    band_hz: tuple[float, float] = (500.0, 20000.0)
+    filter: str = "fft"
+    filter_order: int = 4
+    normalise: str = "max"
+    reference_speed_rpm: float | None = None
+    pinion_teeth: int | None = None
+    speed_range_rpm: tuple[float, float] | None = None
+    designs: tuple[str, ...] | None = None
+    resolution_hz: float = 10.0
+    orders: tuple[int, ...] = ()
+    order_half_width: float = 0.25
+    tach_pulses_per_rev: int = 1
+
+    def __post_init__(self):
+        lo, hi = self.band_hz
+        if not 0 <= lo < hi:
+            raise RigDataError(f"rig.band_hz must be [low, high] with 0 <= low < high, got {list(self.band_hz)}")
+        if self.filter not in ("fft", "butterworth"):
+            raise RigDataError(f"rig.filter: unknown filter {self.filter!r} (use 'fft' or 'butterworth')")
+        if self.normalise not in ("max", "reference_speed"):
+            raise RigDataError(f"rig.normalise: unknown value {self.normalise!r} (use 'max' or 'reference_speed')")
+        if self.resolution_hz <= 0:
+            raise RigDataError("rig resolution_hz must be > 0")
+
+    @property
+    def min_duration_s(self) -> float:
+        return 1.0 / self.resolution_hz
+
+    @classmethod
+    def from_experiment(cls, exp, **overrides) -> "RigSettings":
+        """Settings from an ``Experiment`` (gear_core.config): [rig], pinion teeth, speed sweep, designs."""
+        speeds = exp.dynamics.speeds_rpm
+        values = speeds.values()
+        half = 0.5 * float(speeds.step)
+        s = cls(
+            band_hz=(float(exp.rig.band_hz[0]), float(exp.rig.band_hz[1])),
+            filter=exp.rig.filter,
+            filter_order=int(exp.rig.filter_order),
+            normalise=exp.rig.normalise,
+            reference_speed_rpm=exp.rig.reference_speed_rpm,
+            pinion_teeth=int(exp.pinion.teeth),
+            speed_range_rpm=(float(values.min()) - half, float(values.max()) + half),
+            designs=tuple(exp.designs) + tuple(d for d in KNOWN_EXTRA_DESIGNS if d not in exp.designs),
+        )
+        return replace(s, **overrides) if overrides else s

@@ -1,0 +1,157 @@
+"""Signal processing for test-rig accelerometer recordings.
+
+Everything here works on plain arrays in SI units (m/s^2, s, Hz). The chain used for every
+recording and channel follows the paper's section 5 (filtering, FFT, inverse FFT, RMS of the
+filtered acceleration per speed):
+
+1. ``detrend``: remove the mean and a linear drift (sensor offset, slow thermal drift);
+2. band-pass, either
+   * ``bandpass_fft``: the paper's FFT / inverse FFT masking: X_k = 0 outside [f_lo, f_hi], or
+   * ``bandpass_butterworth``: a zero-phase Butterworth filter (second-order sections run
+     forward and backward with ``scipy.signal.sosfiltfilt``; magnitude |H|^2, phase 0);
+3. ``rms`` of the filtered signal.
+
+For the FFT mask, Parseval's theorem gives the RMS directly from the spectrum (REFERENCES.md,
+Signals): RMS = sqrt(2 / N^2 * sum_{k in band} |X_k|^2), DC and Nyquist bins excluded
+(``band_rms_parseval``); the time-domain RMS of the masked signal equals it to rounding.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal as _sig
+
+__all__ = [
+    "detrend",
+    "rms",
+    "band_mask",
+    "bandpass_fft",
+    "bandpass_butterworth",
+    "filter_signal",
+    "band_rms_parseval",
+    "mesh_frequency_hz",
+    "order_bands_hz",
+    "order_band_rms",
+    "spectrum_psd",
+]
+
+
+def detrend(x: np.ndarray) -> np.ndarray:
+    """Remove the least-squares line a + b t from each row of ``x`` (last axis is time)."""
+    return _sig.detrend(np.asarray(x, dtype=float), axis=-1, type="linear")
+
+
+def rms(x: np.ndarray) -> np.ndarray:
+    """Root mean square along the last axis, sqrt(mean(x^2))."""
+    x = np.asarray(x, dtype=float)
+    return np.sqrt(np.mean(x * x, axis=-1))
+
+
+def band_mask(n_samples: int, sample_rate_hz: float, band_hz) -> np.ndarray:
+    """Boolean mask over ``numpy.fft.rfftfreq(n, 1/fs)`` bins with f_lo <= f <= f_hi.
+
+    DC and (for even n) the Nyquist bin are always excluded, so Parseval's single-sided
+    factor 2 holds for every bin kept.
+    """
+    lo, hi = float(band_hz[0]), float(band_hz[1])
+    f = np.fft.rfftfreq(n_samples, 1.0 / sample_rate_hz)
+    m = (f >= lo) & (f <= hi)
+    m[0] = False
+    if n_samples % 2 == 0:
+        m[-1] = False
+    return m
+
+
+def bandpass_fft(x: np.ndarray, sample_rate_hz: float, band_hz) -> np.ndarray:
+    """FFT / inverse FFT band-pass (paper section 5): zero every rfft bin outside the band.
+
+    Zero phase by construction (the kept bins are untouched). ``x``: (..., n) array.
+    """
+    x = np.asarray(x, dtype=float)
+    n = x.shape[-1]
+    X = np.fft.rfft(x, axis=-1)
+    X[..., ~band_mask(n, sample_rate_hz, band_hz)] = 0.0
+    return np.fft.irfft(X, n=n, axis=-1)
+
+
+def _butter_sos(sample_rate_hz: float, band_hz, order: int):
+    lo, hi = float(band_hz[0]), float(band_hz[1])
+    nyq = 0.5 * sample_rate_hz
+    if hi >= nyq * 0.999:
+        if lo <= 0:
+            return None
+        return _sig.butter(order, lo, btype="highpass", fs=sample_rate_hz, output="sos")
+    if lo <= 0:
+        return _sig.butter(order, hi, btype="lowpass", fs=sample_rate_hz, output="sos")
+    return _sig.butter(order, [lo, hi], btype="bandpass", fs=sample_rate_hz, output="sos")
+
+
+def bandpass_butterworth(x: np.ndarray, sample_rate_hz: float, band_hz, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth band-pass: ``sosfiltfilt(butter(order, band, output='sos'), x)``.
+
+    Forward-backward filtering gives magnitude |H(f)|^2 and exactly zero phase. A band whose
+    upper edge reaches Nyquist becomes a high-pass; a lower edge at 0 Hz a low-pass.
+    """
+    x = np.asarray(x, dtype=float)
+    sos = _butter_sos(sample_rate_hz, band_hz, order)
+    if sos is None:
+        return x.copy()
+    return _sig.sosfiltfilt(sos, x, axis=-1)
+
+
+def filter_signal(x, sample_rate_hz: float, band_hz, method: str = "fft", order: int = 4) -> np.ndarray:
+    """Detrend then band-pass by ``method`` ('fft' mask or 'butterworth')."""
+    x = detrend(x)
+    if method == "fft":
+        return bandpass_fft(x, sample_rate_hz, band_hz)
+    if method == "butterworth":
+        return bandpass_butterworth(x, sample_rate_hz, band_hz, order)
+    raise ValueError(f"rig.filter: unknown filter {method!r} (use 'fft' or 'butterworth')")
+
+
+def band_rms_parseval(x: np.ndarray, sample_rate_hz: float, band_hz) -> np.ndarray:
+    """RMS of the band content from the spectrum, sqrt(2/N^2 sum_band |X_k|^2) (Parseval)."""
+    x = np.asarray(x, dtype=float)
+    n = x.shape[-1]
+    X = np.fft.rfft(x, axis=-1)[..., band_mask(n, sample_rate_hz, band_hz)]
+    return np.sqrt(2.0 * np.sum(np.abs(X) ** 2, axis=-1)) / n
+
+
+def mesh_frequency_hz(speed_rpm, pinion_teeth: int):
+    """Gear mesh frequency f_m = z_1 n_1 / 60 (pinion speed n_1 in rpm)."""
+    return np.asarray(speed_rpm, dtype=float) * pinion_teeth / 60.0
+
+
+def order_bands_hz(speed_rpm: float, pinion_teeth: int, orders, half_width_orders: float = 0.25):
+    """Bands [(k - w) f_m, (k + w) f_m] around mesh orders k, following the mesh frequency."""
+    fm = float(mesh_frequency_hz(speed_rpm, pinion_teeth))
+    return [(max(k - half_width_orders, 0.0) * fm, (k + half_width_orders) * fm) for k in orders]
+
+
+def order_band_rms(x, sample_rate_hz: float, speed_rpm: float, pinion_teeth: int, orders=(1, 2, 3),
+                   half_width_orders: float = 0.25) -> dict[int, float]:
+    """RMS in each mesh-order band (Parseval on the detrended signal); {order: rms_mps2}.
+
+    Bands above Nyquist give 0. Use this when the rig's fixed-frequency content should be kept
+    out: only the energy that moves with the mesh frequency is counted.
+    """
+    x = detrend(x)
+    n = x.shape[-1]
+    X2 = np.abs(np.fft.rfft(x, axis=-1)) ** 2
+    out = {}
+    for k, band in zip(orders, order_bands_hz(speed_rpm, pinion_teeth, orders, half_width_orders)):
+        m = band_mask(n, sample_rate_hz, band)
+        out[int(k)] = float(np.sqrt(2.0 * np.sum(X2[..., m], axis=-1)) / n)
+    return out
+
+
+def spectrum_psd(x, sample_rate_hz: float, resolution_hz: float = 25.0):
+    """One-sided Welch power spectral density of the detrended signal.
+
+    Hann window, segments of fs/resolution samples (at most the record length), 50 percent
+    overlap. Returns (frequency_hz, psd in (m/s^2)^2/Hz).
+    """
+    x = np.asarray(x, dtype=float)
+    nper = int(min(x.shape[-1], 2 ** int(np.ceil(np.log2(sample_rate_hz / resolution_hz)))))
+    f, p = _sig.welch(x, fs=sample_rate_hz, window="hann", nperseg=nper, noverlap=nper // 2,
+                      detrend="linear", axis=-1)
+    return f, p

@@ -1,0 +1,276 @@
+"""Virtual test rig: a synthetic campaign in the import format, from the dynamic model's response.
+
+The repository ships no measurements. The virtual rig turns the steady-state mesh acceleration
+y''(t) of the dynamic model, given as a Fourier series in mesh harmonics (table
+``acceleration_harmonics``: design, condition, speed_rpm, order, frequency_hz, amplitude_mps2,
+phase_rad, i.e. y'' = sum_k A_k cos(2 pi f_k t + phi_k)), into bearing-seat accelerometer
+signals, as the paper's tester (section 5.1: accelerometers on the bearing seats of the driving
+and driven shafts, 300-30,000 rpm):
+
+    a_c(t) = sum_k |H_c(f_k)| A_k cos(2 pi f_k' t + phi_k + arg H_c(f_k'))     (mesh lines)
+           + (h_c * w)(t)                                                     (broadband structure)
+           + v_c(t)                                                           (sensor noise)
+
+with, per channel c, a transfer path from the mesh to the sensor
+
+    H_c(f) = g_c (1 + sum_r G_r 2 zeta_r w_r s / (s^2 + 2 zeta_r w_r s + w_r^2)),  s = 2 pi i f,
+
+i.e. a direct path of gain g_c plus second-order (band-pass form) structural resonators of the
+tester, each of gain G_r at its natural frequency f_r = w_r / 2 pi (defaults near 4000 Hz and in
+6000-7000 Hz, as the paper's Figure 16); w(t) is white broadband structural excitation (bearings,
+motors, belt) whose RMS grows linearly with speed, v(t) white sensor noise. The run speed carries a
+small seeded jitter n' = n (1 + eps), eps ~ N(0, speed_jitter_rel^2), constant per recording; the
+amplitudes are interpolated at n' along the sweep and f_k' = f_k n'/n. Lines above 0.45 fs are
+dropped (anti-aliasing filter of the acquisition). Every parameter is in the dataclasses below;
+nothing is tuned to reproduce a paper figure.
+
+The campaign is labelled synthetic three ways: README.txt, a ``synthetic`` column in runs.csv, and
+``virtual_truth.csv`` with the noise-free expectations (not a recording; import ignores it).
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.csv as pacsv
+
+from .recordings import MANIFEST
+from .settings import RigDataError
+
+__all__ = ["Resonator", "TransferPath", "VirtualRig", "synthesize", "expected_band_rms",
+           "simulate_campaign", "toy_acceleration_harmonics", "HARMONIC_COLUMNS"]
+
+HARMONIC_COLUMNS = ["design", "condition", "speed_rpm", "order", "frequency_hz", "amplitude_mps2", "phase_rad"]
+
+
+@dataclass(frozen=True)
+class Resonator:
+    """Second-order structural resonance of the tester, band-pass form, gain ``gain`` at f_r."""
+
+    frequency_hz: float
+    damping_ratio: float
+    gain: float
+
+    def response(self, f_hz):
+        s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+        wr = 2 * np.pi * self.frequency_hz
+        return self.gain * 2 * self.damping_ratio * wr * s / (s * s + 2 * self.damping_ratio * wr * s + wr * wr)
+
+
+@dataclass(frozen=True)
+class TransferPath:
+    """Mesh-to-sensor transfer function H(f) = g (1 + sum_r H_r(f)) (dimensionless, m/s^2 per m/s^2)."""
+
+    direct_gain: float = 1.0
+    resonators: tuple[Resonator, ...] = ()
+
+    def response(self, f_hz):
+        f = np.asarray(f_hz, dtype=float)
+        h = np.ones(f.shape, dtype=complex)
+        for r in self.resonators:
+            h = h + r.response(f)
+        return self.direct_gain * h
+
+
+def _default_channels():
+    return {
+        "pinion_bearing": TransferPath(0.8, (Resonator(4000.0, 0.02, 4.0), Resonator(6200.0, 0.03, 3.0),
+                                             Resonator(6800.0, 0.03, 2.5))),
+        "gear_bearing": TransferPath(0.6, (Resonator(4000.0, 0.02, 3.0), Resonator(6300.0, 0.03, 3.5),
+                                           Resonator(6900.0, 0.03, 2.0))),
+    }
+
+
+@dataclass(frozen=True)
+class VirtualRig:
+    """Parameters of the virtual tester (all documented in the module docstring).
+
+    sample_rate_hz, duration_s: acquisition (51.2 kHz, 1 s per speed by default, ``[rig]``).
+    channels: transfer path per accelerometer.
+    structure_noise_mps2: RMS of the white broadband excitation w at ``structure_reference_rpm``
+        (scales linearly with speed), before the transfer path.
+    sensor_noise_mps2: RMS of the white sensor noise v (0 .. fs/2).
+    speed_jitter_rel: standard deviation of the relative speed error per recording.
+    torque_nm: load written to runs.csv (paper: 1 N m at the driving axis).
+    decimals: rounding of the written samples (m/s^2), i.e. the acquisition's resolution.
+    write_time: write a time_s column (else the sample rate is given only in runs.csv).
+    """
+
+    sample_rate_hz: float = 51200.0
+    duration_s: float = 1.0
+    channels: dict = field(default_factory=_default_channels)
+    structure_noise_mps2: float = 0.5
+    structure_reference_rpm: float = 30000.0
+    sensor_noise_mps2: float = 0.05
+    speed_jitter_rel: float = 0.001
+    torque_nm: float = 1.0
+    decimals: int = 4
+    write_time: bool = False
+
+    @property
+    def n_samples(self) -> int:
+        return int(round(self.sample_rate_hz * self.duration_s))
+
+    def describe(self) -> dict:
+        d = asdict(self)
+        d["channels"] = {k: asdict(v) for k, v in self.channels.items()}
+        return d
+
+
+def _lines_at(harm: pd.DataFrame, speed_rpm: float, actual_rpm: float):
+    """Orders, amplitudes (interpolated at actual_rpm along the sweep), phases and frequencies."""
+    g = harm.sort_values(["order", "speed_rpm"])
+    orders, amps, phases, freqs = [], [], [], []
+    for k, gk in g.groupby("order", sort=True):
+        sp = gk["speed_rpm"].to_numpy(dtype=float)
+        i = int(np.argmin(np.abs(sp - speed_rpm)))
+        a = float(np.interp(actual_rpm, sp, gk["amplitude_mps2"].to_numpy(dtype=float))) if len(sp) > 1 \
+            else float(gk["amplitude_mps2"].iloc[0])
+        orders.append(k)
+        amps.append(a)
+        phases.append(float(gk["phase_rad"].iloc[i]))
+        freqs.append(float(gk["frequency_hz"].iloc[i]) * actual_rpm / sp[i])
+    return np.array(orders), np.array(amps), np.array(phases), np.array(freqs)
+
+
+def synthesize(harm_speed: pd.DataFrame, speed_rpm: float, rig: VirtualRig, rng: np.random.Generator,
+               harm_all: pd.DataFrame | None = None):
+    """Signals of one recording: ({channel: m/s^2 array}, actual_speed_rpm, lines).
+
+    ``harm_speed``: harmonics rows at this speed (one design and condition); ``harm_all``: all
+    speeds of the design (for amplitude interpolation at the jittered speed; defaults to harm_speed).
+    """
+    n, fs = rig.n_samples, rig.sample_rate_hz
+    actual = speed_rpm * (1.0 + rig.speed_jitter_rel * rng.standard_normal())
+    orders, A, phi, f = _lines_at(harm_all if harm_all is not None else harm_speed, speed_rpm, actual)
+    keep = f < 0.45 * fs
+    orders, A, phi, f = orders[keep], A[keep], phi[keep], f[keep]
+    t = np.arange(n) / fs
+    fb = np.fft.rfftfreq(n, 1 / fs)
+    out = {}
+    for ch, path in rig.channels.items():
+        H = path.response(f)
+        x = np.zeros(n)
+        if len(f):
+            x = (np.abs(H) * A) @ np.cos(2 * np.pi * np.outer(f, t) + (phi + np.angle(H))[:, None])
+        sig_s = rig.structure_noise_mps2 * speed_rpm / rig.structure_reference_rpm
+        if sig_s > 0:
+            W = np.fft.rfft(rng.standard_normal(n) * sig_s) * path.response(fb)
+            x = x + np.fft.irfft(W, n=n)
+        if rig.sensor_noise_mps2 > 0:
+            x = x + rig.sensor_noise_mps2 * rng.standard_normal(n)
+        out[ch] = x
+    return out, actual, (orders, A, phi, f)
+
+
+def expected_band_rms(lines, speed_rpm: float, rig: VirtualRig, channel: str, band_hz) -> dict:
+    """Expected band RMS of a virtual recording: mesh lines alone and with the noise (Parseval):
+    lines^2 = sum_{f_k in band} (|H(f_k)| A_k)^2 / 2; noise^2 = 2 sigma^2 / N sum_band |H_j|^2 (+
+    sensor sigma_v^2 2 n_band / N). Returns {lines_mps2, noise_mps2, total_mps2}."""
+    orders, A, phi, f = lines
+    path = rig.channels[channel]
+    inb = (f >= band_hz[0]) & (f <= band_hz[1])
+    ln2 = float(np.sum((np.abs(path.response(f[inb])) * A[inb]) ** 2) / 2.0)
+    n, fs = rig.n_samples, rig.sample_rate_hz
+    fb = np.fft.rfftfreq(n, 1 / fs)
+    m = (fb >= band_hz[0]) & (fb <= band_hz[1])
+    m[0] = False
+    if n % 2 == 0:
+        m[-1] = False
+    sig_s = rig.structure_noise_mps2 * speed_rpm / rig.structure_reference_rpm
+    nz2 = 2.0 / n * (sig_s ** 2 * float(np.sum(np.abs(path.response(fb[m])) ** 2))
+                     + rig.sensor_noise_mps2 ** 2 * int(m.sum()))
+    return {"lines_mps2": np.sqrt(ln2), "noise_mps2": np.sqrt(nz2), "total_mps2": np.sqrt(ln2 + nz2)}
+
+
+def _check_harmonics(harm: pd.DataFrame):
+    missing = [c for c in HARMONIC_COLUMNS if c not in harm.columns]
+    if missing:
+        raise RigDataError(f"acceleration_harmonics: missing column(s) {', '.join(missing)}")
+
+
+def simulate_campaign(harmonics: pd.DataFrame, out_dir, *, rig: VirtualRig | None = None, seed: int = 0,
+                      condition: str = "ideal", designs=None, band_hz=(500.0, 20000.0),
+                      source: str = "") -> dict:
+    """Write a synthetic campaign (runs.csv, one CSV per design and speed, README.txt,
+    virtual_truth.csv) into ``out_dir``, which must not already hold a runs.csv.
+
+    Returns a summary dict (folder, n_recordings, designs, speeds, seed, files).
+    """
+    rig = rig or VirtualRig()
+    _check_harmonics(harmonics)
+    out = Path(out_dir)
+    if (out / MANIFEST).exists():
+        raise RigDataError(f"{out}: already holds a campaign ({MANIFEST}); choose an empty folder "
+                           "(nothing is overwritten)")
+    h = harmonics[harmonics["condition"] == condition]
+    if h.empty:
+        raise RigDataError(f"acceleration_harmonics: no rows for condition {condition!r}")
+    all_designs = list(dict.fromkeys(h["design"]))
+    designs = list(designs) if designs is not None else all_designs
+    unknown = [d for d in designs if d not in all_designs]
+    if unknown:
+        raise RigDataError(f"acceleration_harmonics: no rows for design(s) {', '.join(unknown)}")
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(seed)
+    manifest, truth = [], []
+    for d in designs:
+        hd = h[h["design"] == d]
+        for sp in sorted(hd["speed_rpm"].unique()):
+            sig, actual, lines = synthesize(hd[hd["speed_rpm"] == sp], float(sp), rig, rng, harm_all=hd)
+            fname = f"{d}_{int(round(sp)):05d}rpm.csv"
+            cols = {}
+            if rig.write_time:
+                cols["time_s"] = np.round(np.arange(rig.n_samples) / rig.sample_rate_hz, 9)
+            for ch, x in sig.items():
+                cols[f"{ch}_mps2"] = np.round(x, rig.decimals)
+            pacsv.write_csv(pa.table(cols), out / fname)
+            manifest.append({"file": fname, "design": d, "speed_rpm": float(sp), "torque_nm": rig.torque_nm,
+                             "sample_rate_hz": rig.sample_rate_hz, "synthetic": "true"})
+            for ch in sig:
+                e = expected_band_rms(lines, float(sp), rig, ch, band_hz)
+                truth.append({"file": fname, "design": d, "speed_rpm": float(sp), "actual_speed_rpm": actual,
+                              "channel": ch, "expected_rms_mps2": e["total_mps2"],
+                              "expected_lines_rms_mps2": e["lines_mps2"], "expected_noise_rms_mps2": e["noise_mps2"]})
+    pd.DataFrame(manifest).to_csv(out / MANIFEST, index=False)
+    pd.DataFrame(truth).to_csv(out / "virtual_truth.csv", index=False)
+    (out / "README.txt").write_text(
+        "SYNTHETIC CAMPAIGN (synthetic = true): written by the virtual rig of gear_core.rig.virtual,\n"
+        "not measured. Each recording is the dynamic model's mesh acceleration (acceleration_harmonics,\n"
+        f"condition {condition!r}) through a model transfer path with rig resonances, plus broadband\n"
+        "structural excitation, sensor noise and speed jitter.\n"
+        f"seed = {seed}\nsource = {source}\nband_hz used for virtual_truth.csv = {list(band_hz)}\n"
+        f"virtual rig parameters = {json.dumps(rig.describe())}\n",
+        encoding="utf-8")
+    return {"folder": str(out), "synthetic": True, "n_recordings": len(manifest), "designs": designs,
+            "speeds_rpm": sorted({m["speed_rpm"] for m in manifest}), "seed": seed,
+            "sample_rate_hz": rig.sample_rate_hz, "duration_s": rig.duration_s,
+            "channels": list(rig.channels)}
+
+
+def toy_acceleration_harmonics(speeds_rpm, *, designs=None, pinion_teeth: int = 20,
+                               natural_frequency_hz: float = 9300.0, damping_ratio: float = 0.05,
+                               n_orders: int = 6, condition: str = "ideal") -> pd.DataFrame:
+    """A stand-in ``acceleration_harmonics`` table for tests, demos and benchmarks only (it is not
+    the project's dynamics model, gear_core.dynamics).
+
+    Single-DOF mesh response to a STE excitation e_k = e_1 / k^2 per order k:
+    y_k = e_k w_n^2 / (w_n^2 - w^2 + 2 i zeta w_n w), w = 2 pi k f_m, acceleration A_k = w^2 |y_k|,
+    phase arg(-w^2 y_k). ``designs``: {name: e_1 in m} (default original 1 um, optimum 0.4 um).
+    """
+    designs = designs or {"original": 1.0e-6, "optimum": 0.4e-6}
+    wn = 2 * np.pi * natural_frequency_hz
+    rows = []
+    for d, e1 in designs.items():
+        for n in np.asarray(speeds_rpm, dtype=float):
+            fm = pinion_teeth * n / 60.0
+            for k in range(1, n_orders + 1):
+                w = 2 * np.pi * k * fm
+                y = (e1 / k ** 2) * wn ** 2 / (wn ** 2 - w ** 2 + 2j * damping_ratio * wn * w)
+                a = -w ** 2 * y
+                rows.append((d, condition, n, k, k * fm, abs(a), float(np.angle(a))))
+    return pd.DataFrame(rows, columns=HARMONIC_COLUMNS)
