@@ -1,0 +1,204 @@
+"""Potential-energy (Castigliano) tooth compliance along the profile.
+
+The tooth is a variable-section cantilever along its centre line (the +y axis of the tooth frame of
+:mod:`gear_core.geometry`), clamped at the root circle, with the ACTUAL generated section: involute
+above the form circle, trochoidal fillet below it, down to the chord of the root circle. This is
+Yang & Lin (1987) / Tian (2004) written in Cartesian form, and it includes the part of the tooth
+between the base and root circles (Chen & Shao 2011; Ma et al. 2014) with the true fillet instead of
+their straight-line approximation. A normal load F at the flank point of roll length rho acts along
+f = -n (n the outward normal), at the angle a_m = a_r - psi(r) to the x axis (a_r the profile angle,
+psi the half tooth-thickness angle). With the lever arm of the load point (x_F, y_F):
+
+    M(y) = F [(y_F - y) cos a_m - x_F sin a_m],  V = F cos a_m,  N = F sin a_m   (y0 <= y <= y_F)
+
+and per unit face width (section 2 h(y), I = (2h)^3/12, A = 2h), Castigliano's theorem gives the
+deflection along f as q F / L with
+
+    q_b = int [(y_F - y) cos a_m - x_F sin a_m]^2 / (E' I) dy
+    q_s = int 1.2 cos^2 a_m / (G A) dy,        q_a = int sin^2 a_m / (E' A) dy.
+
+Substituting the involute section h = r_b [sin a + (a2 - a) cos a] gives exactly the classical
+angular integrals of REFERENCES.md (checked in tests/test_compliance_energy.py against
+:func:`yang_lin_base_circle`, which verifies those formulas and their lever arms). E' = E/(1 - nu^2)
+in plane strain (wide face; the reference), E' = E in plane stress; G = E / (2 (1 + nu)).
+
+Fillet-foundation (Sainsot, Velex & Duverger 2004, J. Mech. Des. 126(4):748, eq. 13):
+
+    q_f = (cos^2 a_m / E') [L* (u_f/S_f)^2 + M* (u_f/S_f) + P* (1 + Q* tan^2 a_m)]
+
+with u_f the distance from the root circle to the point where the load line crosses the centre
+line, S_f the tooth chord at the root circle, theta_f = its half angle, h_f = r_f / r_int and the
+polynomial coefficients X* = A/theta_f^2 + B h_f^2 + C h_f/theta_f + D/theta_f + E h_f + F of
+REFERENCES.md (valid for h_f 1.4..7, theta_f 0.01..0.12 rad; a warning is issued outside).
+
+The deflection is that of the tooth centre line point on the load line: the local flattening
+between the flank and the centre line belongs to the contact term (gear_core.contact).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pandas as pd
+
+from ..geometry import FILLET, INVOLUTE, Member, generate_flank, involute_point
+
+# Sainsot, Velex, Duverger (2004), Table 2: columns A, B, C, D, E, F
+SAINSOT_COEFFICIENTS = {
+    "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
+    "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),
+    "P": (-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236),
+    "Q": (-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904),
+}
+
+
+class ComplianceError(ValueError):
+    """Bad input to a compliance function (names the argument and what is wrong)."""
+
+
+def default_inner_radius_m(member: Member) -> float:
+    """Inner (clamped) radius of the gear body when no bore is given.
+
+    r_int = min(r_f - 3 m, r_f / 1.4): a rim of at least three modules, and at least the thick-body
+    end h_f = r_f / r_int = 1.4 of the Sainsot et al. (2004) fit, so that the same body is used by
+    the fillet-foundation formula and by the FE model.
+    """
+    return min(member.root_radius_m - 3.0 * member.module_m, member.root_radius_m / 1.4)
+
+
+def effective_moduli(youngs_modulus_pa: float, poisson_ratio: float, plane: str):
+    """(E', G): plane strain E' = E/(1 - nu^2), plane stress E' = E; G = E/(2(1 + nu))."""
+    if plane not in ("strain", "stress"):
+        raise ComplianceError(f"plane must be 'strain' or 'stress', got {plane!r}")
+    e_eff = youngs_modulus_pa / (1 - poisson_ratio**2) if plane == "strain" else youngs_modulus_pa
+    return e_eff, youngs_modulus_pa / (2 * (1 + poisson_ratio))
+
+
+class ToothSection:
+    """Half-width h(y) of the generated tooth along its centre line, from the root chord up."""
+
+    def __init__(self, member: Member, n_points: int = 600):
+        f = generate_flank(member, n_points)
+        keep = (f.kind == FILLET) | (f.kind == INVOLUTE)
+        x, y = f.x_m[keep], f.y_m[keep]
+        order = np.argsort(y)
+        x, y = x[order], y[order]
+        if np.any(np.diff(y) <= 0):
+            raise ComplianceError("tooth section: the flank is not single-valued in y (undercut?)")
+        self.member = member
+        self.x_flank, self.y_flank = x, y
+        self.y0 = float(y[0])                          # root chord (fillet meets the root circle)
+        self.theta_f = float(math.atan2(x[0], y[0]))   # half angle of the root chord
+        self.s_f = 2.0 * member.root_radius_m * math.sin(self.theta_f)
+
+    def half_width(self, y):
+        return np.interp(y, self.y_flank, self.x_flank)
+
+
+def load_geometry(member: Member, roll_m):
+    """Load point, direction and centre-line crossing at roll lengths (tooth frame, m, rad).
+
+    Returns dict x_f, y_f (flank point), a_m (load angle to the x axis), y_c (centre-line point on
+    the load line), depth (distance along the load line from the flank to the centre line),
+    fx, fy (unit load direction = -n).
+    """
+    x, y, nx, ny = involute_point(member, roll_m)
+    t = x / nx
+    return {
+        "x_f": x, "y_f": y, "a_m": np.arctan2(ny, nx),
+        "y_c": y - t * ny, "depth": t, "fx": -nx, "fy": -ny,
+    }
+
+
+def _gauss(a, b, n):
+    gx, gw = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (b - a) * gx + 0.5 * (b + a), 0.5 * (b - a) * gw
+
+
+def beam_compliance(y_flank, x_flank, y_start, x_f, y_f, a_m, e_eff, g, n_gauss=96):
+    """Castigliano integrals q_b, q_s, q_a (m^2/N) of the cantilever with half-width
+    h(y) = interp(y; y_flank, x_flank) from y_start to the load height y_f (module docstring).
+    Gauss points graded (y = y0 + (y_f - y0) t^2) towards the root, where the fillet widens."""
+    out = {k: np.empty(np.size(y_f)) for k in ("bending", "shear", "axial")}
+    t, w = _gauss(0.0, 1.0, n_gauss)
+    for i, (yf, xf, am) in enumerate(zip(np.atleast_1d(y_f), np.atleast_1d(x_f), np.atleast_1d(a_m))):
+        y = y_start + (yf - y_start) * t**2
+        wy = w * 2 * t * (yf - y_start)
+        h = np.interp(y, y_flank, x_flank)
+        inertia, area = (2 * h) ** 3 / 12, 2 * h
+        arm = (yf - y) * np.cos(am) - xf * np.sin(am)
+        out["bending"][i] = np.sum(wy * arm**2 / (e_eff * inertia))
+        out["shear"][i] = np.sum(wy * 1.2 * np.cos(am) ** 2 / (g * area))
+        out["axial"][i] = np.sum(wy * np.sin(am) ** 2 / (e_eff * area))
+    return out
+
+
+def sainsot_foundation(member: Member, section: ToothSection, u_f, a_m, e_eff, inner_radius_m):
+    """Fillet-foundation compliance per unit width (Sainsot et al. 2004), m^2/N."""
+    h_f = member.root_radius_m / inner_radius_m
+    th = section.theta_f
+    if not (1.4 - 1e-9 <= h_f <= 7.0) or not (0.01 <= th <= 0.12):
+        warnings.warn(f"Sainsot foundation formula used outside its range: h_f = {h_f:.3f} (1.4..7), "
+                      f"theta_f = {th:.4f} rad (0.01..0.12)", stacklevel=3)
+    c = {k: v[0] / th**2 + v[1] * h_f**2 + v[2] * h_f / th + v[3] / th + v[4] * h_f + v[5]
+         for k, v in SAINSOT_COEFFICIENTS.items()}
+    ratio = u_f / section.s_f
+    return np.cos(a_m) ** 2 / e_eff * (c["L"] * ratio**2 + c["M"] * ratio + c["P"] * (1 + c["Q"] * np.tan(a_m) ** 2))
+
+
+def tooth_compliance_pe(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
+                        plane: str = "strain", inner_radius_m: float | None = None,
+                        n_gauss: int = 96) -> pd.DataFrame:
+    """Per-unit-face-width tooth compliance q(rho) (m^2/N) by the potential energy method.
+
+    Deflection along the line of action of ONE tooth under a normal load F spread uniformly over
+    the face L is q F / L. Columns: roll_m, bending, shear, axial, foundation, total, plus the
+    load geometry (depth_m: flank to centre line along the load, a_m_rad, u_f_m). See the module
+    docstring for the equations and references.
+    """
+    roll = np.atleast_1d(np.asarray(roll_m, dtype=float))
+    if np.any(roll < 0) or np.any(roll > member.tip_roll_length_m * (1 + 1e-9)):
+        raise ComplianceError(f"roll_m must lie between 0 and the tip roll length {member.tip_roll_length_m:.6g} m")
+    e_eff, g = effective_moduli(youngs_modulus_pa, poisson_ratio, plane)
+    r_int = default_inner_radius_m(member) if inner_radius_m is None else inner_radius_m
+    sec = ToothSection(member)
+    geo = load_geometry(member, roll)
+    out = beam_compliance(sec.y_flank, sec.x_flank, sec.y0, geo["x_f"], geo["y_f"], geo["a_m"], e_eff, g, n_gauss)
+    u_f = geo["y_c"] - member.root_radius_m
+    found = sainsot_foundation(member, sec, u_f, geo["a_m"], e_eff, r_int)
+    df = pd.DataFrame({"roll_m": roll, **out, "foundation": found})
+    df["total"] = df[["bending", "shear", "axial", "foundation"]].sum(axis=1)
+    df["depth_m"] = geo["depth"]
+    df["a_m_rad"] = geo["a_m"]
+    df["u_f_m"] = u_f
+    return df
+
+
+def yang_lin_base_circle(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
+                         n_gauss: int = 200):
+    """Classical angular PE integrals from the base circle (Yang & Lin 1987; Tian 2004), per unit
+    width with E (plane stress), for an involute reaching down to the base circle:
+
+        q_b = int 3 {1 + cos a1 [(a2 - a) sin a - cos a]}^2 (a2 - a) cos a / (2 E [sin a + (a2 - a) cos a]^3) da
+        q_s = int 1.2 (1 + nu)(a2 - a) cos a cos^2 a1 / (E [sin a + (a2 - a) cos a]) da
+        q_a = int (a2 - a) cos a sin^2 a1 / (2 E [sin a + (a2 - a) cos a]) da
+
+    a from -a1 to a2, a2 = half base-circle tooth angle (pi/(2z) + inv a0 for x = 0, with the
+    profile-shift term 2 x tan a0 / z), a1 = a_m the load angle. Used to verify the Cartesian
+    integral. Returns dict of arrays bending, shear, axial (m^2/N).
+    """
+    roll = np.atleast_1d(np.asarray(roll_m, dtype=float))
+    a2 = float(member.half_thickness_angle(member.base_radius_m))
+    geo = load_geometry(member, roll)
+    res = {"bending": [], "shear": [], "axial": []}
+    e, nu = youngs_modulus_pa, poisson_ratio
+    for a1 in geo["a_m"]:
+        a, w = _gauss(-a1, a2, n_gauss)
+        s = np.sin(a) + (a2 - a) * np.cos(a)
+        base = (a2 - a) * np.cos(a)
+        res["bending"].append(np.sum(w * 3 * (1 + np.cos(a1) * ((a2 - a) * np.sin(a) - np.cos(a))) ** 2 * base / (2 * e * s**3)))
+        res["shear"].append(np.sum(w * 1.2 * (1 + nu) * base * np.cos(a1) ** 2 / (e * s)))
+        res["axial"].append(np.sum(w * base * np.sin(a1) ** 2 / (2 * e * s)))
+    return {k: np.array(v) for k, v in res.items()}

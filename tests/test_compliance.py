@@ -1,0 +1,74 @@
+"""Unit checks of gear_core.compliance: PE integrals, face model, the LTCA build and its frame."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from gear_core import geometry as g
+from gear_core.compliance import (ToothCompliance, build_tooth_compliance, energy, face_influence_matrix,
+                                  load_geometry, tooth_compliance_pe, yang_lin_base_circle)
+from gear_core.config import load_experiment
+
+E, NU = 206e9, 0.3
+
+
+@pytest.fixture(scope="module")
+def pair():
+    return g.pair_from_experiment(load_experiment("experiments/paper_2022/gear_set.toml"))
+
+
+@pytest.mark.parametrize("name", ["pinion", "gear"])
+def test_cartesian_pe_reproduces_classical_angular_integrals(pair, name):
+    """Verifies the REFERENCES.md lever arms: the Cartesian Castigliano integral on an involute
+    section from the base circle equals the Yang & Lin (1987) / Tian (2004) angular integrals."""
+    m = getattr(pair, name)
+    roll = np.linspace(0.3e-3, m.tip_roll_length_m, 5)
+    ref = yang_lin_base_circle(m, E, NU, roll)
+    rr = np.linspace(0, m.tip_roll_length_m, 4000)
+    x, y, _, _ = g.involute_point(m, rr)
+    geo = load_geometry(m, roll)
+    e_eff, gm = energy.effective_moduli(E, NU, "stress")
+    got = energy.beam_compliance(y, x, y[0], geo["x_f"], geo["y_f"], geo["a_m"], e_eff, gm, 200)
+    for k in ("bending", "shear", "axial"):
+        assert np.allclose(got[k], ref[k], rtol=1e-5), k
+
+
+def test_pe_grows_towards_tip_and_plane_stress_is_softer(pair):
+    m = pair.pinion
+    roll = np.linspace(m.form_roll_length_m + 1e-4, m.tip_roll_length_m, 8)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ps = tooth_compliance_pe(m, E, NU, roll, plane="strain")
+        pt = tooth_compliance_pe(m, E, NU, roll, plane="stress")
+    assert np.all(np.diff(ps["total"].to_numpy()[2:]) > 0)
+    assert np.all(pt["bending"] > ps["bending"])
+    assert np.allclose(ps[["bending", "shear", "axial", "foundation"]].sum(axis=1), ps["total"])
+    with pytest.raises(ValueError):
+        tooth_compliance_pe(m, E, NU, [m.tip_roll_length_m * 1.1])
+
+
+def test_face_model_uniform_load_gives_per_width_deflection():
+    q, width, n = 3e-11, 4e-3, 40
+    b = face_influence_matrix(q, 1.5e-3, width, n)
+    w = b @ np.full(n, 10.0 / n)
+    assert w[n // 2] == pytest.approx(q * 10.0 / width, rel=0.01)
+    assert w[0] >= w[n // 2] * (1 - 1e-9)           # edges not stiffer
+    assert np.allclose(b, b.T)
+    # a centre load spreads: neighbours deflect, decaying
+    col = b[:, n // 2]
+    assert col[n // 2] > col[n // 2 + 3] > col[n // 2 + 10] > 0
+
+
+def test_build_frame_round_trip(pair):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tc = build_tooth_compliance(pair, E, NU, face_slices=12, roll_points=9)
+    df = tc.to_frame()
+    back = ToothCompliance.from_frame(df)
+    rolls = np.linspace(0.003, 0.006, 7)
+    assert np.array_equal(back.interpolate("pinion", rolls), tc.interpolate("pinion", rolls))
+    assert tc.interpolate("gear", rolls.reshape(7, 1) + 0.005).shape == (7, 1, 12, 12)
+    assert tc.face_width_m == pytest.approx(4.07e-3)
+    with pytest.raises(ValueError):
+        ToothCompliance.from_frame(df.drop(columns=["roll_m"]))
