@@ -440,18 +440,38 @@ def evaluator_for_experiment(exp: Experiment, kind: str = "ltca") -> Evaluator:
     if kind != "ltca":
         raise OptimizationError(f"unknown evaluator {kind!r} (ltca | analytic)")
     try:
-        from gear_core import ltca
+        from gear_core import ltca  # noqa: F401
     except ImportError as err:
         raise OptimizationError(
             f"{exp.source}: the LTCA evaluator needs gear_core.ltca, which cannot be imported "
             f"({err}); use the analytic evaluator for a demonstration") from None
-    model = ltca.ContactModel.from_experiment(exp)
-    return _NamedEvaluator(model.evaluate, "ltca")
+    return LTCAEvaluator(exp)
 
 
-class _NamedEvaluator:
-    def __init__(self, fn: Evaluator, name: str):
-        self.fn, self.name = fn, name
+class LTCAEvaluator:
+    """``gear_core.ltca.ContactModel.evaluate`` over the experiment's conditions (all solved in
+    one batch), with the tooth compliance from the store (``ltca.cached_compliance``). The model
+    is built on first call, so the evaluator pickles cheaply to worker processes."""
+
+    name = "ltca"
+
+    def __init__(self, exp: Experiment, store_root=None, model=None):
+        self.exp, self.store_root, self._model = exp, store_root, model
+
+    @property
+    def model(self):
+        if self._model is None:
+            from gear_core import ltca
+
+            try:
+                comp = ltca.cached_compliance(self.exp, store_root=self.store_root)
+            except Exception:  # noqa: BLE001 - no store: build in memory
+                comp = None
+            self._model = ltca.ContactModel.from_experiment(self.exp, compliance=comp)
+        return self._model
 
     def __call__(self, design: Design) -> pd.DataFrame:
-        return self.fn(design)
+        return self.model.evaluate(design, dict(self.exp.conditions))
+
+    def __getstate__(self):
+        return {"exp": self.exp, "store_root": self.store_root, "_model": None}
