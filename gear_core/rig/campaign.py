@@ -197,7 +197,7 @@ def process_campaign(folder, settings: RigSettings | None = None, *, move_reject
 
 
 def detect_resonance_bands(speed_frequency_map: pd.DataFrame, *, band_hz=None, min_prominence_db: float = 6.0,
-                           baseline_hz: float = 3000.0, min_speeds: int = 3) -> pd.DataFrame:
+                           baseline_hz: float = 3000.0, min_speeds: int = 5) -> pd.DataFrame:
     """Fixed-frequency bands (rig resonances) in a speed-frequency map, per channel.
 
     Mesh-order lines move with speed (rays f = k z n / 60) while a structural resonance of the
@@ -205,8 +205,9 @@ def detect_resonance_bands(speed_frequency_map: pd.DataFrame, *, band_hz=None, m
     recording, remove each recording's median level (speed-dependent overall level), take the
     median over recordings at every frequency (a ray crosses a given frequency at few speeds, so
     the median ignores it), subtract a running median over ``baseline_hz`` (spectral tilt), and
-    keep peaks more prominent than ``min_prominence_db``; the band is the peak's width at half
-    prominence. Needs at least ``min_speeds`` distinct speeds.
+    keep peaks more prominent than ``min_prominence_db`` and than 5 robust standard deviations
+    (1.4826 MAD) of that profile; the band is the peak's width at half prominence. Needs at least
+    ``min_speeds`` distinct speeds (fewer: no band is reported).
     """
     mats = {}
     if len(speed_frequency_map):
@@ -220,7 +221,7 @@ def detect_resonance_bands(speed_frequency_map: pd.DataFrame, *, band_hz=None, m
 
 
 def _detect_bands(mats: dict, *, band_hz=None, min_prominence_db: float = 6.0, baseline_hz: float = 3000.0,
-                  min_speeds: int = 3) -> pd.DataFrame:
+                  min_speeds: int = 5) -> pd.DataFrame:
     out = []
     for ch in sorted(mats):
         f, speeds, P = mats[ch]
@@ -238,7 +239,8 @@ def _detect_bands(mats: dict, *, band_hz=None, min_prominence_db: float = 6.0, b
         df_hz = float(np.median(np.diff(f)))
         w = max(3, int(baseline_hz / df_hz) | 1)
         ex = prof - ndimage.median_filter(prof, size=w, mode="nearest")
-        pk, props = _sig.find_peaks(ex, prominence=min_prominence_db)
+        mad = 1.4826 * float(np.median(np.abs(ex - np.median(ex))))
+        pk, props = _sig.find_peaks(ex, prominence=max(min_prominence_db, 5.0 * mad))
         if not pk.size:
             continue
         wid = _sig.peak_widths(ex, pk, rel_height=0.5)

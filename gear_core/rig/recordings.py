@@ -277,7 +277,10 @@ def read_recording_csv(path, sample_rate_hz: float | None = None, *, name: str |
     if not data.strip():
         raise RigDataError(f"{name}: empty file")
     try:
-        table = pacsv.read_csv(pa.BufferReader(data), read_options=pacsv.ReadOptions(use_threads=True))
+        # blank lines inside the data are missing samples (NaN gaps), trailing ones are ignored
+        table = pacsv.read_csv(pa.BufferReader(data.rstrip() + b"\n"),
+                               read_options=pacsv.ReadOptions(use_threads=True),
+                               parse_options=pacsv.ParseOptions(ignore_empty_lines=False))
     except (pa.ArrowInvalid, pa.ArrowException, UnicodeDecodeError) as err:
         raise RigDataError(f"{name}: unreadable CSV ({str(err).splitlines()[0]})") from None
     cols = [c.strip() for c in table.column_names]

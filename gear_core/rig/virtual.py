@@ -260,9 +260,9 @@ def toy_acceleration_harmonics(speeds_rpm, *, designs=None, pinion_teeth: int = 
 
     Single-DOF mesh response to a STE excitation e_k = e_1 / k^2 per order k:
     y_k = e_k w_n^2 / (w_n^2 - w^2 + 2 i zeta w_n w), w = 2 pi k f_m, acceleration A_k = w^2 |y_k|,
-    phase arg(-w^2 y_k). ``designs``: {name: e_1 in m} (default original 1 um, optimum 0.4 um).
+    phase arg(-w^2 y_k). ``designs``: {name: e_1 in m} (default original 0.05 um, optimum 0.02 um).
     """
-    designs = designs or {"original": 1.0e-6, "optimum": 0.4e-6}
+    designs = designs or {"original": 5.0e-8, "optimum": 2.0e-8}
     wn = 2 * np.pi * natural_frequency_hz
     rows = []
     for d, e1 in designs.items():

@@ -1,0 +1,141 @@
+"""`gearcore rig simulate FILE --out DIR [--seed S]` and `gearcore rig process DIR [--config FILE]`.
+
+simulate: a synthetic (virtual-rig) campaign in the import format of DESIGN.md section 6, from the
+dynamic model's steady-state acceleration harmonics (gear_core.dynamics
+``acceleration_harmonics_for_experiment``, condition ideal) or from a stored table (--harmonics).
+
+process: import, validate (rejected files go to DIR/rejected/ with a note), filter and compute the
+RMS per speed, the speed-frequency map and the rig resonance bands; JSON keys ``runs``,
+``designs.<design>.{peak_rms_mps2, peak_speed_rpm}``, ``rejected``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from . import common
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("rig", help="test-rig data: virtual rig, import and processing",
+                              description="Test-rig campaigns: simulate a synthetic one, or process a folder.")
+    sub = p.add_subparsers(dest="rig_command", metavar="ACTION")
+    sub.required = True
+
+    s = sub.add_parser("simulate", help="write a synthetic campaign (virtual rig) in the import format",
+                       description="Virtual rig: the dynamic response of each design at every sweep speed "
+                                   "through a transfer path with rig resonances, plus noise; labelled synthetic.")
+    common.add_experiment(s)
+    s.add_argument("--out", required=True, metavar="DIR", help="output folder (must not hold a runs.csv)")
+    s.add_argument("--seed", type=int, default=0, help="random seed (noise, speed jitter); default 0")
+    s.add_argument("--designs", default=None, help="comma-separated designs (default: all of the file)")
+    s.add_argument("--condition", default="ideal", help="condition of the dynamic response (default ideal)")
+    s.add_argument("--harmonics", default=None, metavar="PATH",
+                   help="acceleration_harmonics table (Parquet or CSV) instead of running gear_core.dynamics")
+    s.add_argument("--duration", type=float, default=None, metavar="S",
+                   help="seconds per speed (default [rig] duration_s)")
+    common.add_json(s)
+    s.set_defaults(func=run_simulate)
+
+    q = sub.add_parser("process", help="import, validate and process a campaign folder",
+                       description="RMS per speed and channel, speed-frequency map, rig resonance bands, "
+                                   "peaks and reductions. Rejected recordings are moved to DIR/rejected/.")
+    q.add_argument("dir", metavar="DIR", help="campaign folder with runs.csv")
+    q.add_argument("--config", default=None, metavar="FILE",
+                   help="experiment TOML: [rig] settings, pinion teeth, speed sweep and designs for the checks")
+    q.add_argument("--figures", default=None, metavar="DIR", help="write the PNG figures (Figures 15, 16) here")
+    q.add_argument("--orders", default=None, help="mesh orders for order-band RMS, e.g. 1,2,3")
+    q.add_argument("--no-move", action="store_true", help="report rejected recordings without moving them")
+    common.add_json(q)
+    q.set_defaults(func=run_process)
+
+
+def _harmonics(args, exp, designs):
+    import pandas as pd
+
+    if args.harmonics:
+        path = Path(args.harmonics)
+        if not path.is_file():
+            raise ValueError(f"{path}: harmonics table not found")
+        return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    try:
+        from .. import dynamics
+        fn = dynamics.acceleration_harmonics_for_experiment
+    except (ImportError, AttributeError):
+        raise ValueError("gear_core.dynamics.acceleration_harmonics_for_experiment is not available; "
+                         "pass --harmonics PATH") from None
+    return fn(exp, designs=designs, conditions=(args.condition,))
+
+
+def run_simulate(args) -> int:
+    from ..rig import VirtualRig, simulate_campaign
+
+    exp = common.load(args)
+    designs = [d.strip() for d in args.designs.split(",")] if args.designs else None
+    harm = _harmonics(args, exp, designs)
+    rig = VirtualRig(sample_rate_hz=exp.rig.sample_rate_hz,
+                     duration_s=args.duration if args.duration else exp.rig.duration_s,
+                     torque_nm=exp.operating.pinion_torque_nm)
+    summary = simulate_campaign(harm, args.out, rig=rig, seed=args.seed, condition=args.condition,
+                                designs=designs, band_hz=exp.rig.band_hz, source=str(args.file))
+    return common.emit(args, {"experiment": exp.meta.name, "file": str(args.file), **summary}, _human_simulate)
+
+
+def _human_simulate(p: dict) -> str:
+    sp = p["speeds_rpm"]
+    return (f"SYNTHETIC campaign written to {p['folder']}: {p['n_recordings']} recordings, designs "
+            f"{', '.join(p['designs'])}, {len(sp)} speeds {sp[0]:g}-{sp[-1]:g} rpm, channels "
+            f"{', '.join(p['channels'])}, {p['sample_rate_hz']:g} Hz x {p['duration_s']:g} s, seed {p['seed']}")
+
+
+def run_process(args) -> int:
+    from ..rig import RigSettings, process_campaign
+
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: campaign folder not found")
+    if args.config:
+        from ..config import load_experiment
+
+        settings = RigSettings.from_experiment(load_experiment(args.config))
+    else:
+        settings = RigSettings()
+    if args.orders:
+        try:
+            orders = tuple(int(k) for k in args.orders.split(","))
+        except ValueError:
+            raise ValueError(f"--orders: expected comma-separated integers, got {args.orders!r}") from None
+        settings = replace(settings, orders=orders)
+    res = process_campaign(folder, settings, move_rejected=not args.no_move)
+    payload = res.summary()
+    payload["folder"] = str(folder)
+    if args.figures:
+        from ..rig import figures
+
+        out = Path(args.figures)
+        files = [figures.plot_rms_over_speed(res.rms, out / "rig_rms_over_speed.png")] if len(res.rms) else []
+        for ch in sorted(res.rms["channel"].unique()) if len(res.rms) else []:
+            files.append(figures.plot_speed_frequency_map(res.speed_frequency_map, out / f"rig_speed_frequency_{ch}.png",
+                                                          channel=ch, pinion_teeth=settings.pinion_teeth,
+                                                          bands=res.resonance_bands))
+        payload["figures"] = [str(f) for f in files]
+    return common.emit(args, payload, _human_process)
+
+
+def _human_process(p: dict) -> str:
+    lines = [f"campaign {p['folder']}{' (SYNTHETIC)' if p['synthetic'] else ''}: {p['n_recordings']} recordings "
+             f"processed, {len(p['rejected'])} rejected; filter {p['filter']} {p['band_hz'][0]:g}-{p['band_hz'][1]:g} Hz"]
+    if p["designs"]:
+        rows = [(d, v["peak_rms_mps2"], v["peak_speed_rpm"],
+                 "" if v["reduction_vs_original_percent"] is None else f"{v['reduction_vs_original_percent']:.1f}")
+                for d, v in p["designs"].items()]
+        lines += ["", common.table(rows, header=("design", "peak_rms_mps2", "peak_speed_rpm", "reduction_%"))]
+    if p["resonance_bands"]:
+        lines += ["", "rig resonance bands: " + ", ".join(
+            f"{b['channel']} {b['low_hz']:.0f}-{b['high_hz']:.0f} Hz" for b in p["resonance_bands"])]
+    for r in p["rejected"]:
+        lines.append(f"rejected {r['file']}: {r['error']}")
+    for f in p.get("figures", []):
+        lines.append(f"figure {f}")
+    return "\n".join(lines)
