@@ -1,0 +1,150 @@
+"""Geometry assets: the experiment file as a table, 2D tooth profiles, 3D flank surfaces + STL."""
+
+import json
+
+import dagster as dg
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from gear_core import geometry, surfaces  # noqa: E402
+from gear_core import store as gear_store  # noqa: E402
+from gear_core.config import Experiment  # noqa: E402
+
+from ..io_manager import versioned  # noqa: E402
+from ..resources import ExperimentResource, StoreResource  # noqa: E402
+
+GROUP = "geometry"
+SURFACE_PROFILE_POINTS = 200
+SURFACE_FACE_SLICES = 41
+STL_PROFILE_POINTS = 40
+STL_FACE_SLICES = 11
+
+
+def experiment_table(exp: Experiment, content_hash: str) -> pd.DataFrame:
+    """One row per key of the validated experiment (defaults filled in), as tidy strings/numbers.
+
+    Columns: section, key (dotted path), value (JSON text), number (float, NaN when not a number).
+    The last row, key ``file.sha256``, is the hash of the file's bytes.
+    """
+    rows = []
+
+    def walk(prefix, value):
+        if isinstance(value, dict) and value:
+            for k, v in value.items():
+                walk(f"{prefix}.{k}" if prefix else str(k), v)
+        else:
+            number = float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else float("nan")
+            rows.append((prefix.split(".")[0], prefix, json.dumps(value, sort_keys=True), number))
+
+    walk("", exp.model_dump(mode="json"))
+    rows.append(("file", "file.sha256", json.dumps(content_hash), float("nan")))
+    return pd.DataFrame(rows, columns=["section", "key", "value", "number"])
+
+
+def _experiment(experiment: pd.DataFrame, experiment_file: ExperimentResource) -> Experiment:
+    """The experiment object, checked to be the file the upstream table was made from."""
+    exp = experiment_file.load()
+    recorded = json.loads(experiment.loc[experiment["key"] == "file.sha256", "value"].iloc[0])
+    if recorded != exp.content_hash:
+        raise ValueError(f"{exp.source}: the file changed after the experiment asset was materialised; "
+                         "materialise `experiment` again")
+    return exp
+
+
+@dg.asset(
+    group_name=GROUP, code_version="1", kinds={"pandas", "parquet"},
+    description="The validated experiment file (defaults filled in), one row per key. Its data "
+                "version is the store version, which changes when the file's content does.",
+)
+def experiment(context: dg.AssetExecutionContext, experiment_file: ExperimentResource) -> dg.Output:
+    exp = experiment_file.load()
+    df = experiment_table(exp, exp.content_hash)
+    return versioned(df, {"file": dg.MetadataValue.path(str(experiment_file.file())),
+                          "sha256": exp.content_hash, "name": exp.meta.name,
+                          "designs": ", ".join(exp.designs), "conditions": ", ".join(exp.conditions)})
+
+
+def _profile_figure(df: pd.DataFrame, pair: geometry.Pair):
+    designs = list(dict.fromkeys(df["design"]))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, member in zip(axes, ("pinion", "gear")):
+        for design in designs:
+            sub = df[(df.design == design) & (df.member == member)]
+            for flank, part in sub.groupby("flank"):
+                ax.plot(part.x_mm, part.y_mm, lw=0.9, label=design if flank == "right" else None)
+        mem = getattr(pair, member)
+        ax.set_title(f"{member}: z = {mem.teeth}, x = {mem.profile_shift}")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+@dg.asset(
+    group_name=GROUP, code_version="1", kinds={"pandas", "parquet"},
+    description="Transverse tooth profiles (rack-cutter envelope: root, trochoid fillet, involute) "
+                "of both gears for every design, at mid-face, with the tip relief applied "
+                "(deviation_um). Pair quantities (ISO 21771) in the metadata.",
+)
+def tooth_geometry(context: dg.AssetExecutionContext, experiment: pd.DataFrame,
+                   experiment_file: ExperimentResource, store: StoreResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    pair = geometry.pair_from_experiment(exp)
+    df = surfaces.profile_table(exp, n_points=exp.ltca.profile_points)
+    summary = pair.summary()
+    version = store_version(df)
+    fig = _profile_figure(df, pair)
+    png = store.write_figure("tooth_geometry", version, "profiles", fig)
+    plt.close(fig)
+    meta = {f"pair/{k}": float(v) for k, v in summary["pair"].items()}
+    for member in ("pinion", "gear"):
+        meta.update({f"{member}/{k}": float(v) for k, v in summary[member].items()})
+    meta["figure"] = dg.MetadataValue.path(str(png.path))
+    meta["summary"] = dg.MetadataValue.json(summary)
+    return versioned(df, meta)
+
+
+def store_version(df: pd.DataFrame) -> str:
+    """The version the IO manager will give this table (files can be placed beside it first)."""
+    return gear_store.version_of(df)
+
+
+@dg.asset(
+    group_name=GROUP, code_version="1", kinds={"pandas", "parquet", "stl"},
+    description=f"Modified 3D flank surfaces (points and unit normals) of both gears for every "
+                f"design, {SURFACE_PROFILE_POINTS} profile points x {SURFACE_FACE_SLICES} face "
+                "slices per flank; plus one closed STL mesh (mm) per design and gear beside the "
+                "Parquet file (paths in the metadata).",
+)
+def tooth_surfaces(context: dg.AssetExecutionContext, experiment: pd.DataFrame,
+                   experiment_file: ExperimentResource, store: StoreResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    geometry.pair_from_experiment(exp)   # the checks, with their clear errors
+    df = surfaces.surface_table(exp, n_profile=SURFACE_PROFILE_POINTS, n_face=SURFACE_FACE_SLICES)
+    version = store_version(df)
+    meta = {}
+    for design, spec in exp.designs.items():
+        for member in surfaces.MEMBERS:
+            mem = geometry.member_from_experiment(exp, member)
+            data = surfaces.stl_bytes(mem, getattr(spec, member), name=f"{design}_{member}",
+                                      n_profile=STL_PROFILE_POINTS, n_face=STL_FACE_SLICES,
+                                      bore_diameter_m=exp.member(member).bore_diameter_mm * 1e-3)
+            res = store.write_file("tooth_surfaces", version, f"{design}_{member}.stl", data)
+            meta[f"stl/{design}/{member}"] = dg.MetadataValue.path(str(res.path))
+    meta["max_deviation_um"] = float(df["deviation_um"].max())
+    meta["points"] = len(df)
+    return versioned(df, meta)
+
+
+@dg.asset_check(asset=tooth_surfaces, description="Surface normals are unit vectors and every "
+                "flank point lies between the root and tip circles.")
+def tooth_surfaces_sane(tooth_surfaces: pd.DataFrame) -> dg.AssetCheckResult:
+    norm = (tooth_surfaces.nx**2 + tooth_surfaces.ny**2 + tooth_surfaces.nz**2) ** 0.5
+    worst = float((norm - 1).abs().max())
+    return dg.AssetCheckResult(passed=worst < 1e-9, metadata={"max_normal_error": worst})
