@@ -414,3 +414,40 @@ def run_experiment(exp: Experiment, design_names=None, model: ContactModel | Non
             dist.append(res.load_distribution)
             summ.append({"design": dname, "condition": cname, **res.summary})
     return pd.concat(lte, ignore_index=True), pd.concat(dist, ignore_index=True), pd.DataFrame(summ), time.perf_counter() - start
+
+
+def macro_geometry_key(exp: Experiment) -> str:
+    """Hash of everything the tooth compliance depends on (teeth, rack, shifts, widths,
+    centre distance, material, slices): micro-geometry and conditions are not in it."""
+    import hashlib
+    import json
+
+    parts = {
+        "rack": exp.rack.model_dump(), "pinion": exp.pinion.model_dump(), "gear": exp.gear.model_dump(),
+        "assembly": exp.assembly.model_dump(), "material": exp.material.model_dump(),
+        "face_slices": exp.ltca.face_slices, "compliance_version": COMPLIANCE_CODE_VERSION,
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
+
+
+#: bump when the compliance model changes, so cached compliance is rebuilt
+COMPLIANCE_CODE_VERSION = "1"
+
+
+def cached_compliance(exp: Experiment, pair: Pair | None = None, store_root=None) -> ToothCompliance:
+    """The tooth compliance of the experiment's macro-geometry from the store, built and stored
+    on first use (asset ``tooth_compliance``, keyed on :func:`macro_geometry_key`)."""
+    import json
+
+    from . import store
+
+    pair = pair or pair_from_experiment(exp)
+    key = macro_geometry_key(exp)
+    rows = store.versions("tooth_compliance", store_root=store_root)
+    hit = rows[[json.loads(i).get("macro_geometry") == key for i in rows["inputs"]]] if len(rows) else rows
+    if len(hit):
+        return ToothCompliance.from_frame(store.load("tooth_compliance", hit["version"].iloc[-1], store_root=store_root))
+    comp = build_tooth_compliance(pair, exp.material.youngs_modulus_pa, exp.material.poisson_ratio, exp.ltca.face_slices)
+    store.write("tooth_compliance", comp.to_frame(), inputs={"macro_geometry": key},
+                code_version=COMPLIANCE_CODE_VERSION, store_root=store_root)
+    return comp

@@ -132,9 +132,16 @@ class _Kinematics:
 
 
 def _flank_points(member: Member, mod: FlankModification, roll, face, tooth_angle):
-    """Modified right-flank points of teeth at ``tooth_angle`` (clockwise), roll in m."""
+    """Modified right-flank points of teeth at ``tooth_angle`` (clockwise), roll in m.
+
+    The point of the involute at roll u moves inward along its normal (the base tangent) by
+    delta, so its own roll length becomes u - delta; the deviation is a function of the roll
+    length of the modified point (as an involute checker measures it): delta = f(u - delta),
+    solved by two fixed-point steps (error of order (f')^2 delta)."""
     x, y, nx, ny = involute_point(member, roll)
     dev = flank_deviation_m(member, mod, roll, face)
+    for _ in range(2):
+        dev = flank_deviation_m(member, mod, roll - dev, face)
     x, y = x - dev * nx, y - dev * ny
     return _rot_cw(x, y, tooth_angle)
 
@@ -209,19 +216,26 @@ def separation(pair: Pair, design: Design, condition: Condition, grid: MeshGrid)
     def gear_side(u):     # gear flank point at roll u -> distance to the pinion flank
         xg, yg = _flank_points(g, design.gear, u, face, gamma)
         x, y, z = kin.to_pinion(xg, yg, face)
-        return _distance_to_flank(p, design.pinion, x, y, z, beta)
+        dist, roll = _distance_to_flank(p, design.pinion, x, y, z, beta)
+        return dist, roll, x, y
 
     u1 = _minimise(lambda u: pinion_side(u)[0], nominal, lo1, hi1)
     gap1, roll2_of_1 = pinion_side(u1)
     ok1 = (roll2_of_1 >= lo2 - 1e-9) & (roll2_of_1 <= hi2 + 1e-9)
     u2 = _minimise(lambda u: gear_side(u)[0], L - nominal, lo2, hi2)
-    gap2, roll1_of_2 = gear_side(u2)
+    gap2, roll1_of_2, x2, y2 = gear_side(u2)
     ok2 = (roll1_of_2 >= lo1 - 1e-9) & (roll1_of_2 <= hi1 + 1e-9)
+    # The TE is the gear lag with the pinion held (DESIGN.md section 3). A distance along the
+    # pinion normal is closed by the gear's rotation at the rate of that normal's moment arm
+    # about O2, not r_b2, once the common normal leaves the line of action (a gear tip corner).
+    psi_t = np.arctan2(x2, y2) - np.arccos(np.clip(p.base_radius_m / np.hypot(x2, y2), -1, 1))
+    arm2 = np.abs(x2 * -np.sin(psi_t) - (y2 - pair.center_distance_m) * np.cos(psi_t))
+    gap2 = gap2 * g.base_radius_m / arm2
 
-    gap1 = np.where(ok1, gap1, np.inf)
-    gap2 = np.where(ok2, gap2, np.inf)
-    use1 = gap1 <= gap2
-    gap = np.where(use1, gap1, gap2)
+    # the pinion-side search is exact wherever it lands on the gear involute; the gear side only
+    # adds the contacts of the gear tip corner outside it
+    use1 = ok1
+    gap = np.where(ok1, gap1, np.where(ok2, gap2, np.inf))
     roll1 = np.where(use1, u1, roll1_of_2)
     roll2 = np.where(use1, roll2_of_1, u2)
     tol = 1e-9
@@ -290,3 +304,50 @@ def tca_summary(sep: Separation) -> dict:
         "contact_pattern_width_mm": pattern["pattern_width_m"] * 1e3,
         "edge_contact": pattern["edge_contact"],
     }
+
+
+def tangency_contact(pair: Pair, design: Design, condition: Condition, pinion_angle_rad: float,
+                     pair_offset: int = 0) -> dict:
+    """Direct solution of the tangency equations of the two 3D surfaces (Litvin & Fuentes 2004,
+    sec. 9.4): r1(u1, z1) = r2(u2, z2, dphi2) and n1 x n2 = 0, for the contact point of one tooth
+    pair at one pinion position. dphi2 is the gear lag, so the STE is r_b2 dphi2.
+
+    A second method for the TCA: no slices, no superposition; normals from the surface
+    derivatives. Returns the STE (m), the contact point (pinion roll, face) and the residual.
+    """
+    from scipy.optimize import least_squares
+
+    grid = MeshGrid(np.array([pinion_angle_rad]), np.array([pair_offset]), np.array([0.0]), 1.0)
+    kin = _Kinematics(pair, grid, condition)
+    beta = float(kin.pinion_tooth_angle()[0, 0])
+    gamma = float(kin.gear_tooth_angle()[0, 0])
+    p, g = pair.pinion, pair.gear
+
+    def r1(u, z):
+        x, y = _flank_points(p, design.pinion, u, z, beta)
+        return np.array([x, y, z], dtype=float)
+
+    def r2(u, z, lag):
+        x, y = _flank_points(g, design.gear, u, z, gamma + lag)
+        return np.array(kin.to_pinion(np.asarray(x), np.asarray(y), np.asarray(z)), dtype=float)
+
+    def normal(fun, u, z, *extra, h=1e-7):
+        du = (fun(u + h, z, *extra) - fun(u - h, z, *extra)) / (2 * h)
+        dz = (fun(u, z + h, *extra) - fun(u, z - h, *extra)) / (2 * h)
+        n = np.cross(du, dz)
+        return n / np.linalg.norm(n)
+
+    scale = p.module_m
+
+    def residual(v):
+        u1, z1, u2, z2, lag = v[0] * scale, v[1] * scale, v[2] * scale, v[3] * scale, v[4] * 1e-3
+        d = (r1(u1, z1) - r2(u2, z2, lag)) / scale
+        c = np.cross(normal(r1, u1, z1), normal(r2, u2, z2, lag))
+        return np.concatenate([d, c])
+
+    u1 = pair.start_roll_m + p.base_radius_m * pinion_angle_rad + pair_offset * pair.base_pitch_m
+    x0 = np.array([u1 / scale, 0.0, (pair.line_of_action_length_m - u1) / scale, 0.0, 0.0])
+    sol = least_squares(residual, x0, xtol=1e-15, ftol=1e-15, gtol=1e-15, method="lm")
+    u1, z1, u2, z2, lag = sol.x[0] * scale, sol.x[1] * scale, sol.x[2] * scale, sol.x[3] * scale, sol.x[4] * 1e-3
+    return {"ste_m": g.base_radius_m * lag, "pinion_roll_m": u1, "face_m": z1, "gear_roll_m": u2,
+            "gear_face_m": z2, "residual": float(np.abs(sol.fun).max())}

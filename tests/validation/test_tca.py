@@ -1,0 +1,96 @@
+"""Unloaded TCA against two independent references: the first-order misalignment projection
+and the direct solution of the tangency equations of the 3D surfaces (Litvin)."""
+
+import numpy as np
+import pytest
+
+from gear_core import tca
+from gear_core.config import Condition, Design, load_experiment
+from gear_core.geometry import pair_from_experiment
+
+PAPER = "experiments/paper_2022/gear_set.toml"
+
+
+@pytest.fixture(scope="module")
+def paper():
+    exp = load_experiment(PAPER)
+    return exp, pair_from_experiment(exp)
+
+
+def nominal_roll(pair, grid):
+    return (pair.start_roll_m + pair.pinion.base_radius_m * grid.pinion_angle_rad[:, None]
+            + grid.pair_offset[None, :] * pair.base_pitch_m)
+
+
+def test_conjugate_pair_has_zero_ste(paper):
+    exp, pair = paper
+    grid = tca.mesh_grid(pair, 32, 15)
+    sep = tca.separation(pair, Design(), Condition(), grid)
+    assert np.abs(sep.ste_m).max() < 1e-12
+    # every pair inside the path of contact touches along the whole face
+    roll = nominal_roll(pair, grid)
+    inside = (roll > pair.start_roll_m + 1e-6) & (roll < pair.end_roll_m - 1e-6)
+    assert np.abs(sep.gap_m[inside]).max() < 1e-12
+
+
+@pytest.mark.parametrize("h_deg, v_deg", [(0.06, 0.0), (0.0, 0.06), (0.03, -0.04)])
+def test_misalignment_matches_first_order_projection(paper, h_deg, v_deg):
+    exp, pair = paper
+    cond = Condition(horizontal_misalignment_deg=h_deg, vertical_misalignment_deg=v_deg)
+    grid = tca.mesh_grid(pair, 16, 21)
+    sep = tca.separation(pair, Design(), cond, grid)
+    expected = tca.projected_misalignment_m(pair, cond, grid.face_m)
+    roll = nominal_roll(pair, grid)
+    inside = (roll > pair.start_roll_m + 1e-5) & (roll < pair.end_roll_m - 1e-5)
+    diff = sep.gap_m[inside] - expected[None, :]
+    # second-order terms (the gear rim moving by r (1 - cos g)) stay below 0.01 um
+    assert np.abs(diff).max() < 0.01e-6
+    # and the projection alone is not the answer to the last digit: the 3D geometry is used,
+    # and what is left over is of second order: doubling the angles quadruples it
+    double = Condition(horizontal_misalignment_deg=2 * h_deg, vertical_misalignment_deg=2 * v_deg)
+    sep2 = tca.separation(pair, Design(), double, grid)
+    diff2 = sep2.gap_m[inside] - tca.projected_misalignment_m(pair, double, grid.face_m)[None, :]
+    assert np.abs(diff2).max() / np.abs(diff).max() == pytest.approx(4.0, rel=0.1)
+
+
+@pytest.mark.parametrize("condition", ["ideal", "horizontal", "vertical"])
+def test_ste_matches_direct_tangency_solution(paper, condition):
+    exp, pair = paper
+    design = exp.designs["paper_optimum"]
+    cond = exp.conditions[condition]
+    grid = tca.mesh_grid(pair, 16, 30)
+    sep = tca.separation(pair, design, cond, grid)
+    for ip, k in [(3, 0), (5, 1), (9, 0), (11, 1)]:
+        kk = list(grid.pair_offset).index(k)
+        gap = sep.gap_m[ip, kk]
+        j = int(np.clip(np.argmin(gap), 1, gap.size - 2))
+        y0, y1, y2 = gap[j - 1:j + 2]
+        refined = y1 - (y2 - y0) ** 2 / (8 * (y2 - 2 * y1 + y0))   # parabola through 3 slices
+        direct = tca.tangency_contact(pair, design, cond, grid.pinion_angle_rad[ip], k)
+        assert direct["residual"] < 1e-9
+        assert abs(refined - direct["ste_m"]) < 0.01e-6
+
+
+def test_tip_relief_opens_the_gap_at_the_path_ends(paper):
+    exp, pair = paper
+    grid = tca.mesh_grid(pair, 64, 11)
+    sep = tca.separation(pair, exp.designs["paper_optimum"], exp.conditions["ideal"], grid)
+    # at the start of contact the entering pair meets the gear tip, relieved by Ca = 6 um; the
+    # first touch lies a little below the tip, where the relief is slightly smaller
+    k0 = list(grid.pair_offset).index(0)
+    assert 5.8e-6 < sep.gap_m[0, k0, 5] <= 6e-6
+    assert tca.tca_summary(sep)["ste_pp_um"] < 1e-3   # the relief is outside single contact
+
+
+def test_crowning_centres_the_pattern_and_vertical_misalignment_moves_it(paper):
+    exp, pair = paper
+    grid = tca.mesh_grid(pair, 16, 31)
+    original = exp.designs["original"]
+    ideal = tca.contact_pattern(tca.separation(pair, original, exp.conditions["ideal"], grid))
+    vertical = tca.contact_pattern(tca.separation(pair, original, exp.conditions["vertical"], grid))
+    assert abs(ideal["centre_offset_m"]) < 1e-9 and not ideal["edge_contact"]
+    # closed form for a parabolic crown C (2z/b)^2 plus a tilt k z: minimum at -k b^2 / (8 C)
+    k = np.tan(np.radians(0.06)) * np.cos(pair.operating_pressure_angle_rad)
+    b = pair.gear.face_width_m
+    expected = -k * b**2 / (8 * 6e-6)
+    assert vertical["centre_offset_m"] == pytest.approx(expected, abs=grid.face_step_m)
