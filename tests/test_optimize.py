@@ -1,0 +1,351 @@
+"""Tip-relief optimisation (issue 4) on the analytic evaluator (known optimum at 6 um, 0.83 mm)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import optuna
+import pandas as pd
+import pytest
+from optuna.trial import TrialState
+
+from gear_core.config import ConfigError, load_experiment, parse_experiment
+from gear_core.optimize import (AnalyticEvaluator, OptimizationError, Problem, compare_with_grid,
+                                design_toml, evaluate_grid, grid_best, optimize_experiment,
+                                pareto_table, run_study, trials_table)
+from gear_core.optimize.figures import convergence_png, landscape_png, pareto_png
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+
+
+def paper_dict() -> dict:
+    return tomllib.loads(PAPER.read_text())
+
+
+def experiment(**opt_changes):
+    data = paper_dict()
+    data["optimization"].update(opt_changes)
+    return parse_experiment(data, "test.toml", "hash-" + json.dumps(opt_changes, sort_keys=True))
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_experiment(PAPER)
+
+
+@pytest.fixture(scope="module")
+def problem(paper):
+    return Problem.from_experiment(paper, AnalyticEvaluator())
+
+
+@pytest.fixture(scope="module")
+def grid(problem):
+    return evaluate_grid(problem)
+
+
+def journal(tmp_path, name="study"):
+    return f"journal:{tmp_path / (name + '.log')}"
+
+
+# --------------------------------------------------------------------------- problem, eq. (1)
+
+
+def test_base_design_scores_sum_of_weights(problem):
+    ev = problem._call_evaluator(problem.base)
+    assert problem.score(0, 0.0, ev).objective == pytest.approx(3.0)
+    assert problem.base_objective == 3.0
+    assert problem.reference_um == pytest.approx({"ideal": 0.721, "horizontal": 0.721, "vertical": 0.720})
+
+
+def test_grid_is_every_step_and_has_the_known_optimum(problem, grid):
+    assert problem.space.size == 26 * 151
+    per = grid.drop_duplicates(["tip_relief_amount_um", "la_index"])
+    assert len(per) == 3926 and len(grid) == 3 * 3926
+    assert sorted(per["tip_relief_amount_um"].unique()) == list(range(5, 31))
+    assert per["tip_relief_length_mm"].min() == 0.5 and per["tip_relief_length_mm"].max() == 2.0
+    best = grid_best(grid)
+    assert (best["tip_relief_amount_um"], best["tip_relief_length_mm"]) == (6, 0.83)
+    # eq. (1) at the optimum: sum of the relative shapes of the three conditions
+    assert best["objective"] == pytest.approx(3 * 0.265 + 2 * (0.02 * 0.25 + 1.2 * 0.0025 + 0.1 * 0.025))
+
+
+def test_length_is_rounded_to_the_resolution(problem):
+    ev = problem.evaluate(6, 0.8349)
+    assert ev.tip_relief_length_mm == 0.83
+    design = problem.design(6, 0.8351)
+    assert design.pinion.tip_relief.length_mm == 0.84 and design.gear.tip_relief.amount_um == 6
+    assert design.gear.crowning_um == 6.0                 # the base design's crowning is kept
+
+
+def test_apply_to_and_relief_kind(paper):
+    exp = experiment(apply_to=["gear"], relief_kind="parabolic")
+    prob = Problem.from_experiment(exp, AnalyticEvaluator())
+    d = prob.design(10, 1.0)
+    assert d.pinion.tip_relief is None
+    assert d.gear.tip_relief.kind == "parabolic" and d.gear.tip_relief.amount_um == 10
+
+
+def test_elastic_pplte_is_selectable():
+    prob = Problem.from_experiment(experiment(pplte="elastic"), AnalyticEvaluator())
+    assert prob.reference_um["ideal"] == pytest.approx(0.8 * 0.721)
+    assert prob.evaluate(6, 0.83).pplte_um["ideal"] == pytest.approx(0.8 * 0.721 * 0.265)
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+class CountingEvaluator(AnalyticEvaluator):
+    pass
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"tip_relief_amount_um": {"low": 0, "high": 30, "step": 1}}, "manufacturable"),
+    ({"tip_relief_amount_um": {"low": 5, "high": 500, "step": 1}}, "manufacturable"),
+    ({"tip_relief_length_mm": {"low": 0.5, "high": 9.0}}, "active profile"),
+    ({"tip_relief_length_mm": {"low": 0.5, "high": 2.0, "step": 0.015}}, "multiple of length_resolution_mm"),
+    ({"length_resolution_mm": 5.0}, "coarser than the range"),
+    ({"weights": {"ideal": 0.0, "horizontal": 0.0, "vertical": 0.0}}, "at least one weight"),
+])
+def test_bad_optimisation_input_fails_before_any_evaluation(changes, match):
+    ev = CountingEvaluator()
+    with pytest.raises(OptimizationError, match=match) as info:
+        Problem.from_experiment(experiment(**changes), ev)
+    assert "test.toml" in str(info.value)
+    assert ev.calls == 0
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"tip_relief_amount_um": {"low": 30, "high": 5, "step": 1}}, "empty range"),
+    ({"tip_relief_amount_um": {"low": 5, "high": 30, "step": 4}}, "does not fit"),
+    ({"tip_relief_length_mm": {"low": 2.0, "high": 0.5}}, "empty range"),
+    ({"weights": {"ideal": 1.0, "upside_down": 1.0}}, "unknown condition 'upside_down'"),
+    ({"base_design": "nonexistent"}, "design 'nonexistent' does not exist"),
+])
+def test_bad_input_caught_by_the_experiment_file(changes, match):
+    with pytest.raises(ConfigError, match=match):
+        experiment(**changes)
+
+
+def test_base_design_that_cannot_be_evaluated_is_an_input_error(paper):
+    class Broken(AnalyticEvaluator):
+        def __call__(self, design):
+            raise RuntimeError("solver diverged")
+
+    with pytest.raises(OptimizationError, match="base design cannot be evaluated.*solver diverged"):
+        Problem.from_experiment(paper, Broken())
+
+
+def test_bad_storage_url(problem):
+    with pytest.raises(OptimizationError, match="expected an RDB URL"):
+        run_study(problem, n_trials=2, storage="not-a-url")
+
+
+# --------------------------------------------------------------------------- studies
+
+
+def test_nsga2_gets_within_one_percent_of_the_grid(paper, grid, tmp_path):
+    prob = Problem.from_experiment(paper, AnalyticEvaluator())
+    study = run_study(prob, sampler="nsga2", n_trials=800, seed=2022, storage=journal(tmp_path))
+    table = trials_table(study, prob, sampler="nsga2")
+    assert table["trial"].nunique() == 800 and set(table["condition"]) == {"ideal", "horizontal", "vertical"}
+    cmp = compare_with_grid({"nsga2": table}, grid).iloc[0]
+    assert cmp["gap_percent"] < 1.0
+    assert cmp["trials_to_within_1_percent"] <= 800
+    # running best is monotone and ends at the best
+    per = table.drop_duplicates("trial")
+    assert np.all(np.diff(per["best_objective"].to_numpy()) <= 1e-15)
+    assert per["best_objective"].iloc[-1] == pytest.approx(study.best_value)
+    # Ca integers on the step grid, La on the 0.01 mm grid
+    assert set(per["tip_relief_amount_um"]) <= set(range(5, 31))
+    assert np.allclose(per["tip_relief_length_mm"] * 100, np.round(per["tip_relief_length_mm"] * 100))
+
+
+def test_tpe_runs_and_improves(problem, tmp_path):
+    study = run_study(problem, sampler="tpe", n_trials=60, seed=1, storage=journal(tmp_path))
+    assert len(study.trials) == 60
+    assert study.best_value < 1.2
+
+
+def test_same_seed_same_result_one_worker(problem, tmp_path):
+    runs = []
+    for k in range(2):
+        study = run_study(problem, n_trials=80, seed=7, storage=journal(tmp_path, f"s{k}"))
+        runs.append([(t.params["tip_relief_amount_um"], t.params["tip_relief_length_mm"]) for t in study.trials])
+    assert runs[0] == runs[1]
+    other = run_study(problem, n_trials=80, seed=8, storage=journal(tmp_path, "s8"))
+    assert [(t.params["tip_relief_amount_um"], t.params["tip_relief_length_mm"]) for t in other.trials] != runs[0]
+
+
+def test_rerun_resumes_and_extends(problem, tmp_path):
+    url = journal(tmp_path)
+    s1 = run_study(problem, n_trials=30, seed=3, storage=url)
+    first = [(t.number, t.params, t.value) for t in s1.trials]
+    s2 = run_study(problem, n_trials=30, seed=3, storage=url)      # nothing to do
+    assert len(s2.trials) == 30
+    s3 = run_study(problem, n_trials=45, seed=3, storage=url)
+    assert len(s3.trials) == 45
+    assert [(t.number, t.params, t.value) for t in s3.trials[:30]] == first
+
+
+def test_failed_evaluation_is_recorded_and_the_study_goes_on(paper, tmp_path):
+    prob = Problem.from_experiment(paper, AnalyticEvaluator(fail_amounts_um=range(5, 12)))
+    study = run_study(prob, n_trials=120, seed=5, storage=journal(tmp_path))
+    failed = [t for t in study.trials if t.state == TrialState.FAIL]
+    assert failed, "some trials should land in the failing C_a range"
+    assert all("simulated model failure" in t.user_attrs["fail_reason"] for t in failed)
+    assert len(study.trials) == 120
+    assert study.best_trial.params["tip_relief_amount_um"] >= 12
+    table = trials_table(study, prob)
+    assert (table.loc[table["state"] == "FAIL", "fail_reason"] != "").all()
+
+
+def test_constraints_through_set_constraint(paper, grid, tmp_path):
+    # pressure = 950 + 4 Ca + 60 La: the unconstrained optimum (6, 0.83) gives 1023.8 MPa
+    exp = experiment(max_contact_pressure_mpa=1010.0)
+    prob = Problem.from_experiment(exp, AnalyticEvaluator())
+    study = run_study(prob, n_trials=300, seed=2, storage=journal(tmp_path))
+    best = study.best_trial
+    assert best.constraints["max_contact_pressure"] <= 0
+    assert max(v["max_contact_pressure_mpa"] for v in best.user_attrs["values"].values()) <= 1010.0
+    cgrid = evaluate_grid(prob)
+    cbest = grid_best(cgrid)
+    assert 950 + 4 * cbest["tip_relief_amount_um"] + 60 * cbest["tip_relief_length_mm"] <= 1010.0
+    assert cbest["objective"] > grid_best(grid)["objective"]
+    assert best.value >= cbest["objective"] - 1e-12
+    assert trials_table(study, prob)["constraint_max_contact_pressure"].notna().all()
+
+
+def test_multi_objective_pareto_front_is_non_dominated(problem, tmp_path):
+    study = run_study(problem, mode="multi", n_trials=200, seed=4, storage=journal(tmp_path))
+    assert isinstance(study.sampler, optuna.samplers.NSGAIISampler)
+    assert len(study.directions) == 3
+    front = pareto_table(study, problem)
+    assert front["trial"].nunique() >= 3
+    wide = front.pivot(index="trial", columns="condition", values="pplte_um")
+    wide = wide[list(problem.objective_conditions)].to_numpy()      # the study's objective order
+    allv = np.array([t.values for t in study.trials if t.state == TrialState.COMPLETE])
+    for p in wide:
+        dominated = np.all(allv <= p + 1e-15, axis=1) & np.any(allv < p - 1e-15, axis=1)
+        assert not dominated.any()
+
+
+def test_two_workers_share_one_study(problem, tmp_path):
+    study = run_study(problem, n_trials=120, seed=9, storage=journal(tmp_path), workers=2)
+    trials = study.get_trials()
+    assert sorted(t.number for t in trials) == list(range(120))
+    assert all(t.state == TrialState.COMPLETE for t in trials)
+    assert len({t.user_attrs["worker"] for t in trials}) == 2
+
+
+KILLED_SCRIPT = textwrap.dedent("""
+    import sys
+    from gear_core.config import load_experiment
+    from gear_core.optimize import AnalyticEvaluator, Problem, run_study
+    prob = Problem.from_experiment(load_experiment(sys.argv[1]), AnalyticEvaluator(delay_s=0.02))
+    run_study(prob, n_trials=10000, seed=11, storage=sys.argv[2])
+""")
+
+
+def test_killed_study_resumes_without_losing_completed_trials(paper, tmp_path):
+    url = journal(tmp_path)
+    proc = subprocess.Popen([sys.executable, "-c", KILLED_SCRIPT, str(PAPER), url], cwd=ROOT)
+    log = Path(url[len("journal:"):])
+    deadline = time.time() + 60
+    while time.time() < deadline and (not log.exists() or log.stat().st_size < 40_000):
+        time.sleep(0.1)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(log)))
+    name = optuna.get_all_study_names(storage)[0]
+    before = {t.number: t.params for t in optuna.load_study(study_name=name, storage=storage).trials
+              if t.state == TrialState.COMPLETE}
+    assert len(before) >= 5
+    prob = Problem.from_experiment(paper, AnalyticEvaluator())
+    target = len(before) + 10
+    study = run_study(prob, n_trials=target, seed=11, storage=url)
+    after = study.get_trials()
+    complete = {t.number: t.params for t in after if t.state == TrialState.COMPLETE}
+    assert all(complete.get(n) == p for n, p in before.items())      # nothing lost
+    assert len(complete) == target
+    assert not [t for t in after if t.state == TrialState.RUNNING]    # the abandoned one is failed
+
+
+# --------------------------------------------------------------------------- outputs
+
+
+def test_optimize_experiment_outputs_and_toml_round_trip(paper, tmp_path):
+    res = optimize_experiment(paper, evaluator=AnalyticEvaluator(), trials=400, grid=True,
+                              storage=journal(tmp_path), compare_tpe=True, multi_trials=150)
+    s = res.summary()
+    assert set(s["best"]) >= {"tip_relief_amount_um", "tip_relief_length_mm", "objective", "pplte_um"}
+    assert set(s["best"]["pplte_um"]) == {"ideal", "horizontal", "vertical"}
+    assert s["n_trials"] == 400 and s["pareto_size"] == res.pareto["trial"].nunique() > 0
+    assert set(res.comparison["optimiser"]) == {"nsga2 (eq. 1)", "tpe (eq. 1)"}
+    # the optimum design and its TOML snippet describe the same design
+    data = paper_dict()
+    snippet = tomllib.loads(res.toml())
+    data["designs"]["optimum"] = snippet["designs"]["optimum"]
+    exp2 = parse_experiment(data, "round-trip.toml")
+    assert exp2.designs["optimum"] == res.optimum
+    assert res.optimum.pinion.tip_relief.amount_um == s["best"]["tip_relief_amount_um"]
+    # tidy tables with units in the column names
+    for df in (res.trials, res.pareto, res.grid):
+        assert {"condition", "pplte_um", "tip_relief_amount_um", "tip_relief_length_mm"} <= set(df.columns)
+    for png in (landscape_png(res.grid, {"nsga2": (s["best"]["tip_relief_amount_um"], s["best"]["tip_relief_length_mm"])}),
+                pareto_png(res.pareto, res.multi_trials),
+                convergence_png({"nsga2": res.trials}, float(res.comparison["grid_objective"].iloc[0]))):
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+
+
+def test_design_toml_formats_numbers():
+    from gear_core.config import Design
+
+    d = Design().with_tip_relief(["pinion"], "parabolic", 12, 1.25)
+    assert design_toml(d, "x") == (
+        '[designs.x]\npinion.tip_relief = { kind = "parabolic", amount_um = 12.0, length_mm = 1.25 }\n')
+
+
+def test_cli_json(tmp_path, capsys, monkeypatch):
+    from gear_core.cli import main
+
+    monkeypatch.setenv("GEARCORE_STORE", str(tmp_path / "store"))
+    rc = main(["optimize", str(PAPER), "--trials", "60", "--evaluator", "analytic", "--json",
+               "--no-progress", "--seed", "1"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["n_trials"] == 60 and out["pareto_size"] >= 1
+    assert out["base"]["objective"] == 3.0
+    assert out["best"]["objective"] < 3.0
+    assert (tmp_path / "store" / "optuna").is_dir()      # default journal storage under the store
+    assert any(p.suffix == ".log" for p in (tmp_path / "store" / "optuna").iterdir())
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("high = 30, step = 1", "high = 30, step = 4", "step 4 does not fit"),
+    ("high = 30, step = 1", "high = 300, step = 1", "manufacturable"),
+    ("{ low = 0.5, high = 2.0 }", "{ low = 0.5, high = 2.0, step = 0.015 }", "length_resolution_mm"),
+])
+def test_cli_bad_input_exits_2(tmp_path, capsys, monkeypatch, old, new, message):
+    from gear_core.cli import main
+
+    monkeypatch.setenv("GEARCORE_STORE", str(tmp_path / "store"))
+    bad = tmp_path / "bad.toml"
+    text = PAPER.read_text()
+    assert old in text
+    bad.write_text(text.replace(old, new))
+    assert main(["optimize", str(bad), "--evaluator", "analytic", "--json", "--trials", "5"]) == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip().splitlines()
+    assert captured.out == ""
+    assert len(err) == 1 and "bad.toml" in err[0] and message in err[0]
+    assert not (tmp_path / "store" / "optuna").exists()           # failed before any trial
