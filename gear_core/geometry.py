@@ -125,16 +125,6 @@ class Member:
         r = np.asarray(radius_m, dtype=float)
         return np.sqrt(np.maximum(r**2 - self.base_radius_m**2, 0.0))
 
-    def centre_line_depth_m(self, roll_m):
-        """Distance along the flank normal (the line of action) from the involute point at a
-        roll length to the tooth centre line: the flank point (R sin psi, R cos psi) moves
-        along -(cos psi_T, -sin psi_T), psi_T = psi - a_R, so t = R sin psi / cos(psi - a_R)."""
-        roll = np.asarray(roll_m, dtype=float)
-        radius = np.hypot(self.base_radius_m, roll)
-        psi = self.half_thickness_angle(radius)
-        a_r = np.arctan2(roll, self.base_radius_m)
-        return radius * np.sin(psi) / np.cos(psi - a_r)
-
     def check(self, name: str) -> None:
         """Undercut and pointed-tooth checks, with a message that names the member."""
         if self.form_roll_length_m < 0:

@@ -60,34 +60,50 @@ class LoadedState:
 def _solve_fixed_blocks(C, gap, active, total_load):
     """Loads and approach for fixed compliance blocks and a fixed active set.
 
-    C[b, k, n, n], gap[b, k, n], active[b, k, n] (bool), total_load[b]. Inactive points get an
-    identity row and zero right-hand side, so the batched solve stays square.
+    C[b, k, n, n], gap[b, k, n], active[b, k, n] (bool), total_load[b]. Only blocks with an active
+    point are solved; inactive points get an identity row and zero right-hand side, so the
+    batched solve stays square.
     """
-    a = active.astype(float)
-    eye = np.eye(C.shape[-1])
-    Ca = C * a[..., :, None] * a[..., None, :] + eye * (1.0 - a[..., :, None])
-    rhs = np.stack([a, np.where(active, gap, 0.0)], axis=-1)
-    sol = np.linalg.solve(Ca, rhs)
-    y, z = sol[..., 0], sol[..., 1]
+    used = active.any(axis=2)
+    a = active[used].astype(float)
+    Cu = C[used]
+    Cu = Cu * a[:, :, None] * a[:, None, :]
+    diag = np.einsum("bii->bi", Cu)
+    diag += 1.0 - a
+    rhs = np.stack([a, np.where(active[used], gap[used], 0.0)], axis=-1)
+    sol = np.linalg.solve(Cu, rhs)
+    y = np.zeros(active.shape)
+    z = np.zeros(active.shape)
+    y[used], z[used] = sol[..., 0], sol[..., 1]
     d = (total_load + z.sum(axis=(1, 2))) / y.sum(axis=(1, 2))
     loads = d[:, None, None] * y - z
     return loads, d
 
 
-def _solve_packed(gap, bending, contact_fn, total, band_m, tol_m, max_iter):
-    """Active-set iteration on packed blocks (see solve_loaded_contact)."""
+def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, band_m=0.5e-6,
+                         tol_m=1e-11, max_iter=60) -> LoadedState:
+    """Solve the LTCA contact problem at a batch of positions (module docstring).
+
+    gap_m[b, k, n]: unloaded separations (+inf: cannot touch); bending_m_per_n[b, k, n, n]: tooth
+    influence blocks; contact_fn(loads) -> (H[b, k, n, n], half_width[b, k, n]): load-dependent
+    local contact blocks; total_load_n: scalar or [b]. The first active set holds the points
+    within ``band_m`` (the expected approach) of the first contact; then points with negative
+    load leave and points that would penetrate enter, the contact blocks following the loads.
+    Converged when the active set is stable and the approach changes by less than ``tol_m``.
+    """
+    gap = np.asarray(gap_m, dtype=float)
     nb = gap.shape[0]
+    total = np.broadcast_to(np.asarray(total_load_n, dtype=float), (nb,)).copy()
     finite = np.isfinite(gap)
     g = np.where(finite, gap, 0.0)
-    # start: the points within the expected approach of the first contact carry the load
     first = np.where(finite, gap, np.inf).reshape(nb, -1).min(axis=1)
     active = finite & (gap - first[:, None, None] <= band_m)
     loads = np.where(active, 1.0, 0.0)
     loads *= (total / loads.sum(axis=(1, 2)))[:, None, None]
     d_old = np.full(nb, np.inf)
+    H, half_width = contact_fn(loads)
+    C = bending_m_per_n + H
     for it in range(1, max_iter + 1):
-        H, half_width = contact_fn(loads)
-        C = bending + H
         new_loads, d = _solve_fixed_blocks(C, g, active, total)
         negative = active & (new_loads < 0.0)
         sep = g + np.einsum("bkij,bkj->bki", C, np.where(active, new_loads, 0.0)) - d[:, None, None]
@@ -96,8 +112,11 @@ def _solve_packed(gap, bending, contact_fn, total, band_m, tol_m, max_iter):
         settled = not negative.any() and not entering.any()
         if settled and np.abs(d - d_old).max() < tol_m:
             break
-        d_old = d
-        if not settled:
+        if settled:   # the contact blocks follow the loads once the active set has settled
+            d_old = d
+            H, half_width = contact_fn(loads)
+            C = bending_m_per_n + H
+        else:
             active = (active & ~negative) | entering
             empty = ~active.reshape(nb, -1).any(axis=1)
             if empty.any():   # never leave a position without contact
@@ -105,39 +124,23 @@ def _solve_packed(gap, bending, contact_fn, total, band_m, tol_m, max_iter):
                 act = active.reshape(nb, -1)
                 act[np.nonzero(empty)[0], flat[empty].argmin(axis=1)] = True
                 active = act.reshape(active.shape)
-    return loads, d, half_width, it
+    return LoadedState(loads, d, half_width, it)
 
 
-def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, cutoff_m=np.inf,
-                         band_m=0.5e-6, tol_m=1e-12, max_iter=60):
-    """Solve the LTCA contact problem at a batch of positions (module docstring).
-
-    gap_m[b, k, n]: unloaded separations (+inf: cannot touch); bending_m_per_n[b, k, n, n]: tooth
-    influence blocks; contact_fn(loads, index) -> (H, half_width) for the packed pairs ``index``:
-    load-dependent local contact blocks; total_load_n: scalar or [b]. Points whose gap exceeds the
-    first contact by more than ``cutoff_m`` cannot be reached by the deflections and are dropped;
-    the pairs left are packed so that each position solves only the pairs that can touch. The
-    first active set holds the points within ``band_m`` (the expected approach) of the first
-    contact. Converged when the active set is stable and the approach changes by less than tol_m.
-    """
+def pack_pairs(gap_m, cutoff_m):
+    """Drop the points whose gap exceeds the first contact by more than ``cutoff_m`` and pack the
+    tooth pairs that are left first: returns the pruned gap and ``order[b, w]``, the pair index of
+    each of the w packed slots (slots beyond a position's own pairs hold +inf gaps)."""
     gap = np.array(gap_m, dtype=float)
-    nb, nk, nn = gap.shape
-    total = np.broadcast_to(np.asarray(total_load_n, dtype=float), (nb,)).copy()
+    nb = gap.shape[0]
     first = np.where(np.isfinite(gap), gap, np.inf).reshape(nb, -1).min(axis=1)
     gap[gap - first[:, None, None] > cutoff_m] = np.inf
-    reachable = np.isfinite(gap).any(axis=2)                       # [b, k]
+    reachable = np.isfinite(gap).any(axis=2)
     width = int(reachable.sum(axis=1).max())
-    order = np.argsort(~reachable, axis=1, kind="stable")[:, :width]   # reachable pairs first
+    order = np.argsort(~reachable, axis=1, kind="stable")[:, :width]
     rows = np.arange(nb)[:, None]
-    packed_gap = np.where(reachable[rows, order][..., None], gap[rows, order], np.inf)
-    packed_bending = bending_m_per_n[rows, order]
-    loads_p, d, half_p, it = _solve_packed(packed_gap, packed_bending, lambda f: contact_fn(f, order),
-                                           total, band_m, tol_m, max_iter)
-    loads = np.zeros((nb, nk, nn))
-    half = np.zeros((nb, nk, nn))
-    loads[rows, order] = loads_p
-    half[rows, order] = half_p
-    return LoadedState(loads, d, half, it)
+    packed = np.where(reachable[rows, order][..., None], gap[rows, order], np.inf)
+    return gap, packed, order
 
 
 class ContactModel:
@@ -158,7 +161,7 @@ class ContactModel:
         self.grid: MeshGrid = mesh_grid(pair, settings.positions, settings.face_slices)
         self._base: dict[tuple, Separation] = {}
         self._tables: dict[str, tuple] = {}
-        self._reach: float | None = None
+        self._single: float | None = None
 
     @classmethod
     def from_experiment(cls, exp: Experiment, compliance: ToothCompliance | None = None) -> "ContactModel":
@@ -201,10 +204,7 @@ class ContactModel:
         if name not in self._tables:
             member = self.pair.member(name)
             roll = np.linspace(max(member.form_roll_length_m, 0.0), member.tip_roll_length_m, 65)
-            depth = member.centre_line_depth_m(roll)[:, None]
-            z, dz = self.grid.face_m, self.grid.face_step_m
-            blocks = self.compliance.interpolate(name, roll) - contact.halfspace_depth_matrix(
-                z, dz, depth, self.youngs_modulus_pa, self.poisson_ratio)
+            blocks = self.compliance.interpolate(name, roll) - self.compliance.depth_matrix(name, roll)
             self._tables[name] = (roll, blocks)
         return self._tables[name]
 
@@ -216,40 +216,32 @@ class ContactModel:
         t = (x - i0)[..., None, None]
         return (1 - t) * blocks[i0] + t * blocks[i0 + 1]
 
-    def _blocks(self, sep: Separation):
+    def _blocks(self, gap, roll1, roll2, corner):
         """Structural blocks of both teeth at each pair's mean contact roll, and the radius of
         relative curvature at every point (a rounded tip edge at a corner contact)."""
-        finite = np.isfinite(sep.gap_m)
+        finite = np.isfinite(gap)
         count = np.maximum(finite.sum(axis=2), 1)
-        roll1 = np.where(finite, sep.pinion_roll_m, 0.0).sum(axis=2) / count
-        roll2 = np.where(finite, sep.gear_roll_m, 0.0).sum(axis=2) / count
-        # pairs that cannot touch still need finite (unused) blocks: take a mid-profile roll
-        roll1 = np.where(finite.any(axis=2), roll1, 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m))
-        roll2 = np.where(finite.any(axis=2), roll2, self.pair.line_of_action_length_m - roll1)
-        bending = self.structure_blocks("pinion", roll1) + self.structure_blocks("gear", roll2)
-        r1, r2 = np.maximum(sep.pinion_roll_m, 1e-6), np.maximum(sep.gear_roll_m, 1e-6)
+        mean1 = np.where(finite, roll1, 0.0).sum(axis=2) / count
+        mean2 = np.where(finite, roll2, 0.0).sum(axis=2) / count
+        # slots that cannot touch still need finite (unused) blocks: take a mid-profile roll
+        mean1 = np.where(finite.any(axis=2), mean1, 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m))
+        mean2 = np.where(finite.any(axis=2), mean2, self.pair.line_of_action_length_m - mean1)
+        bending = self.structure_blocks("pinion", mean1) + self.structure_blocks("gear", mean2)
+        r1, r2 = np.maximum(roll1, 1e-6), np.maximum(roll2, 1e-6)
         radius = r1 * r2 / (r1 + r2)
         edge = TIP_EDGE_RADIUS_COEF * self.pair.pinion.module_m
-        radius = np.where(sep.corner, np.minimum(radius, edge), radius)
-        return bending, radius
+        return bending, np.where(corner, np.minimum(radius, edge), radius)
 
-    @property
-    def reach_m(self) -> float:
-        """Largest gap the deflections can close: ten times the approach of one pair carrying
-        the whole load evenly over the face (bending only), plus 5 um."""
-        if self._reach is None:
+    def _estimates(self):
+        """Approach of one pair carrying the whole load evenly over the face, bending only."""
+        if self._single is None:
             mid = 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m)
             B = self.structure_blocks("pinion", mid) + self.structure_blocks("gear", self.pair.line_of_action_length_m - mid)
             self._single = self.force_n / np.linalg.solve(B, np.ones(B.shape[0])).sum()
-            self._reach = 10 * self._single + 5e-6
-        return self._reach
-
-    def _solve(self, gap, bending, radius, force):
-        reach = self.reach_m
-        return solve_loaded_contact(gap, bending, self._contact_fn(radius), force, reach, band_m=self._single)
+        return self._single
 
     def _contact_fn(self, radius_m):
-        """Load-dependent half-space blocks H(b) for the packed pairs (Hertz half-widths)."""
+        """Load-dependent half-space blocks H(b) (Hertz half-widths from the slice loads)."""
         dz, n = self.grid.face_step_m, self.grid.face_m.size
         log_beta, table = contact._strip_table(max(64, 1 << n.bit_length()))
         table = table[:, :n]
@@ -258,23 +250,44 @@ class ContactModel:
         flat = j * n + np.abs(i - j)            # H[i, j] = G(b_j / dz, |i - j|)
         scale = 1.0 / (np.pi * self.e_star_pa * dz)
         w_floor = 1e-3 * self.force_n / (n * dz)   # unloaded slices: the width of a light load
-        rows = np.arange(radius_m.shape[0])[:, None]
 
-        def fn(loads, order):
+        def fn(loads):
             w = np.maximum(loads / dz, w_floor)
-            b = contact.hertz_line_half_width_m(w, radius_m[rows, order], self.e_star_pa)
+            b = contact.hertz_line_half_width_m(w, radius_m, self.e_star_pa)
             x = (np.log(np.clip(b / dz, 1e-4, 1e3)) - lb0) / dlb
             i0 = np.clip(np.floor(x).astype(int), 0, log_beta.size - 2)
             t = (x - i0)[..., None]
-            cols = (1 - t) * table[i0] + t * table[i0 + 1]          # [..., j, k]
+            cols = table[i0]
+            cols += t * (table[i0 + 1] - cols)                      # [..., j, k]
             return scale * cols.reshape(cols.shape[:-2] + (n * n,))[..., flat], b
 
         return fn
 
+    def solve_batch(self, gap, roll1, roll2, corner, force_n) -> LoadedState:
+        """Loaded contact at a batch of positions (arrays [b, pairs, slices]).
+
+        Points farther from the first contact than three single-pair approaches plus 1 um are
+        dropped and the pairs left are packed; afterwards every dropped point is checked to stay
+        open under the final approach, and the solve is repeated without dropping if one does not.
+        """
+        single = self._estimates()
+        for cutoff in (3 * single + 1e-6, np.inf):
+            pruned, packed, order = pack_pairs(gap, cutoff)
+            rows = np.arange(gap.shape[0])[:, None]
+            bending, radius = self._blocks(packed, roll1[rows, order], roll2[rows, order], corner[rows, order])
+            st = solve_loaded_contact(packed, bending, self._contact_fn(radius), force_n, band_m=single)
+            dropped = np.isfinite(gap) & ~np.isfinite(pruned)
+            if not (dropped & (gap <= st.lte_m[:, None, None])).any():
+                break
+        loads = np.zeros(gap.shape)
+        half = np.zeros(gap.shape)
+        loads[rows, order] = st.loads_n
+        half[rows, order] = st.half_width_m
+        return LoadedState(loads, st.lte_m, half, st.iterations)
+
     def solve(self, sep: Separation, force_n: float | None = None) -> LoadedState:
         force = self.force_n if force_n is None else force_n
-        bending, radius = self._blocks(sep)
-        return self._solve(sep.gap_m, bending, radius, force)
+        return self.solve_batch(sep.gap_m, sep.pinion_roll_m, sep.gear_roll_m, sep.corner, force)
 
     # ---------------------------------------------------------------- results
     def analyse(self, design: Design, condition: Condition, design_name: str = "design",
@@ -289,11 +302,8 @@ class ContactModel:
         """Fast path for the optimiser: PPLTE and contact figures per condition, all conditions
         solved in one batch (superposed separation)."""
         seps = [self.separation(design, c) for c in conditions.values()]
-        gap = np.concatenate([s.gap_m for s in seps])
-        blocks = [self._blocks(s) for s in seps]
-        bending = np.concatenate([b for b, _ in blocks])
-        radius = np.concatenate([r for _, r in blocks])
-        state = self._solve(gap, bending, radius, self.force_n)
+        state = self.solve_batch(*(np.concatenate([getattr(s, a) for s in seps])
+                                   for a in ("gap_m", "pinion_roll_m", "gear_roll_m", "corner")), self.force_n)
         n = self.grid.pinion_angle_rad.size
         rows = []
         for i, name in enumerate(conditions):
