@@ -45,7 +45,7 @@ class RigSettings:
     pinion_teeth: int | None = None
     speed_range_rpm: tuple[float, float] | None = None
     designs: tuple[str, ...] | None = None
-    resolution_hz: float = 10.0
+    resolution_hz: float = 25.0
     orders: tuple[int, ...] = ()
     order_half_width: float = 0.25
     tach_pulses_per_rev: int = 1

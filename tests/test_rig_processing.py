@@ -1,0 +1,159 @@
+"""Campaign processing, comparison with simulation, figures and the `gearcore rig` command."""
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from gear_core import rig as R
+from gear_core.cli import main
+from gear_core.rig import figures
+
+ROOT = Path(__file__).resolve().parents[1]
+SAMPLE = ROOT / "tests" / "data" / "rig_sample"
+EXP = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+
+
+@pytest.fixture
+def sample(tmp_path):
+    folder = tmp_path / "campaign"
+    shutil.copytree(SAMPLE, folder)
+    return folder
+
+
+def _sim_table(speeds, designs=None):
+    """A dynamics-like tidy table from the toy harmonics: in-band RMS of y'' per speed."""
+    h = R.toy_acceleration_harmonics(speeds, designs=designs, n_orders=6)
+    g = h.groupby(["design", "condition", "speed_rpm"])["amplitude_mps2"]
+    return g.apply(lambda a: float(np.sqrt(np.sum(a ** 2) / 2))).rename("rms_acceleration_mps2").reset_index()
+
+
+def test_process_sample_campaign(sample):
+    res = R.process_campaign(sample, R.RigSettings(pinion_teeth=20))
+    assert len(res.rms) == 16 and set(res.rms.channel) == {"pinion_bearing", "gear_bearing"}
+    assert (res.rms["rms_mps2"] > 0).all()
+    s = res.summary()
+    assert s["synthetic"] is True
+    assert set(s["designs"]) == {"original", "optimum"}
+    assert s["designs"]["original"]["peak_speed_rpm"] == 27900.0
+    red = s["designs"]["optimum"]["reduction_vs_original_percent"]
+    assert 50.0 < red < 70.0          # toy optimum has 0.4 x the excitation: 60 percent less
+    assert s["designs"]["original"]["reduction_vs_original_percent"] is None
+    # the map has one spectrum per recording and channel
+    mp = res.speed_frequency_map
+    assert mp.groupby(["file", "channel"], observed=True).ngroups == 16
+    assert mp["frequency_hz"].max() == pytest.approx(25600.0)
+
+
+def test_butterworth_and_fft_agree_on_clean_lines(sample):
+    a = R.process_campaign(sample, R.RigSettings(filter="fft"), move_rejected=False).rms
+    b = R.process_campaign(sample, R.RigSettings(filter="butterworth", filter_order=6), move_rejected=False).rms
+    ratio = b["rms_mps2"].to_numpy() / a["rms_mps2"].to_numpy()
+    assert np.all(np.abs(ratio - 1) < 0.05)
+
+
+def test_order_band_rms(sample):
+    res = R.process_campaign(sample, R.RigSettings(pinion_teeth=20, orders=(1, 2, 3)))
+    o = res.order_rms
+    assert set(o["order"]) == {1, 2, 3}
+    # each order band holds the k-th mesh line through the transfer path: |H(k f_m)| A_k / sqrt 2
+    g = o[(o.file == "original_03000rpm.csv") & (o.channel == "pinion_bearing")].set_index("order")["rms_mps2"]
+    truth = pd.read_csv(SAMPLE / "virtual_truth.csv")
+    actual = truth.loc[truth.file == "original_03000rpm.csv", "actual_speed_rpm"].iloc[0]
+    h = R.toy_acceleration_harmonics((3000.0, 12000.0, 18900.0, 27900.0), n_orders=6)   # as make_rig_sample.py
+    orders, amp, _, freq = R.virtual._lines_at(h[h.design == "original"], 3000.0, actual)
+    path = R.VirtualRig().channels["pinion_bearing"]
+    for k in (1, 2, 3):
+        i = list(orders).index(k)
+        assert g[k] == pytest.approx(abs(path.response(freq[i])) * amp[i] / np.sqrt(2), rel=0.02)
+
+
+def test_compare_with_simulation_metrics(tmp_path):
+    speeds = np.arange(3000.0, 30001.0, 1500.0)
+    harm = R.toy_acceleration_harmonics(speeds, n_orders=6)
+    R.simulate_campaign(harm, tmp_path / "c", rig=R.VirtualRig(duration_s=0.1), seed=5)
+    res = R.process_campaign(tmp_path / "c", R.RigSettings(pinion_teeth=20))
+    sim = _sim_table(speeds)
+    curves, m = R.compare_with_simulation(res.rms, sim)
+    assert set(curves["source"]) == {"test", "simulation"}
+    assert curves.groupby(["design", "source"])["normalised"].max().round(12).eq(1.0).all()
+    m = m.set_index("design")
+    assert m.loc["original", "peak_speed_difference_rpm"] == pytest.approx(0.0, abs=1500.0)
+    assert m.loc["optimum", "peak_reduction_simulation_percent"] == pytest.approx(60.0, abs=0.5)
+    assert m.loc["optimum", "peak_reduction_test_percent"] == pytest.approx(60.0, abs=3.0)
+    assert np.isnan(m.loc["original", "peak_reduction_test_percent"])
+    assert m.loc["original", "correlation"] > 0.8
+    assert m.loc["original", "correlation_excluding_resonance"] >= m.loc["original", "correlation"] - 0.05
+    assert m.loc["original", "n_speeds_in_resonance"] >= 1
+    # reference-speed normalisation
+    c2, _ = R.compare_with_simulation(res.rms, sim, normalise="reference_speed", reference_speed_rpm=9000.0)
+    t = c2[(c2.source == "simulation") & (c2.design == "original")].set_index("speed_rpm")["normalised"]
+    assert t.loc[9000.0] == pytest.approx(1.0)
+    with pytest.raises(R.RigDataError, match="condition 'vertical'"):
+        R.compare_with_simulation(res.rms, sim, condition="vertical")
+    # figures
+    figs = [figures.plot_rms_over_speed(res.rms, tmp_path / "f15.png"),
+            figures.plot_speed_frequency_map(res.speed_frequency_map, tmp_path / "f16.png", pinion_teeth=20,
+                                             bands=res.resonance_bands),
+            figures.plot_test_vs_simulation(curves, tmp_path / "f17.png", metrics=m.reset_index())]
+    for f in figs:
+        assert f.stat().st_size > 10_000 and f.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cli_process_json(sample, capsys, tmp_path):
+    (sample / "runs.csv").write_text((sample / "runs.csv").read_text()
+                                     + "broken.csv,original,6000,1.0,51200,true\n")
+    (sample / "broken.csv").write_text("pinion_bearing_mps2\n1\nfoo\n")
+    code = main(["rig", "process", str(sample), "--config", str(EXP), "--json", "--figures", str(tmp_path / "fig")])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["runs"]) == 8
+    r0 = out["runs"][0]
+    assert set(r0) >= {"file", "design", "speed_rpm", "rms_mps2"}
+    assert set(r0["rms_mps2"]) == {"pinion_bearing", "gear_bearing"}
+    assert set(out["designs"]["original"]) >= {"peak_rms_mps2", "peak_speed_rpm"}
+    assert out["rejected"] == [{"file": "broken.csv", "error": out["rejected"][0]["error"]}]
+    assert "non-numeric cell 'foo'" in out["rejected"][0]["error"]
+    assert (sample / "rejected" / "broken.csv.error.txt").is_file()
+    assert all(Path(f).is_file() for f in out["figures"])
+    # human output names the rejection
+    assert main(["rig", "process", str(sample)]) == 0
+    assert "rejected broken.csv" in capsys.readouterr().out
+
+
+def test_cli_process_bad_folder_exits_2(tmp_path, capsys):
+    assert main(["rig", "process", str(tmp_path / "nope")]) == 2
+    assert "campaign folder not found" in capsys.readouterr().err
+    (tmp_path / "runs.csv").write_text("file,design\n")
+    assert main(["rig", "process", str(tmp_path)]) == 2
+    assert "missing column" in capsys.readouterr().err
+
+
+def test_cli_simulate_from_harmonics_table(tmp_path, capsys):
+    harm = R.toy_acceleration_harmonics([3000.0, 6000.0], designs={"original": 5e-8, "paper_optimum": 2e-8})
+    hp = tmp_path / "harm.parquet"
+    harm.to_parquet(hp)
+    out = tmp_path / "virtual"
+    code = main(["rig", "simulate", str(EXP), "--out", str(out), "--seed", "7", "--harmonics", str(hp),
+                 "--duration", "0.05", "--json"])
+    assert code == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["synthetic"] is True and s["n_recordings"] == 4
+    man = pd.read_csv(out / "runs.csv")
+    assert list(man.columns[:5]) == ["file", "design", "speed_rpm", "torque_nm", "sample_rate_hz"]
+    assert man["synthetic"].all()
+    assert man["torque_nm"].iloc[0] == pytest.approx(0.32935)
+    assert "SYNTHETIC" in (out / "README.txt").read_text()
+    first = (out / man.file[0]).read_bytes()
+    # same seed, same campaign; an existing campaign is never overwritten
+    assert main(["rig", "simulate", str(EXP), "--out", str(tmp_path / "v2"), "--seed", "7", "--harmonics", str(hp),
+                 "--duration", "0.05"]) == 0
+    assert (tmp_path / "v2" / man.file[0]).read_bytes() == first
+    capsys.readouterr()
+    assert main(["rig", "simulate", str(EXP), "--out", str(out), "--harmonics", str(hp)]) == 2
+    assert "already holds a campaign" in capsys.readouterr().err
+    # the written campaign imports cleanly against the experiment
+    res = R.process_campaign(out, R.RigSettings.from_experiment(__import__("gear_core.config").config.load_experiment(EXP)))
+    assert res.rejected == [] and len(res.rms) == 8
