@@ -563,7 +563,7 @@ def _orbit_stats(batch: _Batch, orb: _Orbit, s, case_objs, fm_hz, max_frequency_
 def _sweep_batch(cases, case_names, *, pinion_teeth, m_eq_kg, force_n, damping_ratio, speeds_rpm,
                  contact_loss=True, backlash_m=None, directions=("up", "down"), damping_on="dte",
                  excitation="linear", harmonics=40, steps_per_period=24, min_steps_per_cycle=None,
-                 tol=1e-8, max_newton=12, max_cycles=400, fd_step=1e-6, max_frequency_hz=25000.0,
+                 tol=1e-8, max_newton=12, max_cycles=150, fd_step=1e-6, max_frequency_hz=25000.0,
                  history_speeds_rpm=()):
     speeds = np.asarray(speeds_rpm, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0 or np.any(speeds <= 0):
@@ -640,7 +640,7 @@ def _sweep_batch(cases, case_names, *, pinion_teeth, m_eq_kg, force_n, damping_r
 def simulate_sweeps(cases: dict, *, pinion_teeth, m_eq_kg, force_n, damping_ratio, speeds_rpm,
                     contact_loss=True, backlash_m=None, directions=("up", "down"), damping_on="dte",
                     excitation="linear", harmonics=40, steps_per_period=24, min_steps_per_cycle=None,
-                    tol=1e-8, max_newton=12, max_cycles=400, max_frequency_hz=25000.0,
+                    tol=1e-8, max_newton=12, max_cycles=150, max_frequency_hz=25000.0,
                     history_speeds_rpm=(), return_all=False):
     """Speed sweeps of several excitations at once (all integrated as one numpy batch).
 
@@ -1018,9 +1018,7 @@ def _ltca_tables(exp, designs, conditions):
             if c not in exp.conditions:
                 raise DynamicsError(f"{exp.source}: condition {c!r} does not exist "
                                     f"(conditions: {', '.join(exp.conditions)})")
-            lte = model.analyse(exp.designs[d], exp.conditions[c]).lte.copy()
-            lte["design"], lte["condition"] = d, c
-            frames.append(lte)
+            frames.append(model.analyse(exp.designs[d], exp.conditions[c], d, c).lte)
     return pd.concat(frames, ignore_index=True)
 
 
