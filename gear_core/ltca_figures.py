@@ -1,0 +1,111 @@
+"""Figures of the contact analysis, drawn from the tidy LTCA tables (matplotlib, Agg)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+
+def _panels(n: int, width: float = 4.2, height: float = 3.4):
+    fig, axes = plt.subplots(1, n, figsize=(width * n, height), squeeze=False, sharey=True)
+    return fig, axes[0]
+
+
+def transmission_error_figure(lte: pd.DataFrame) -> plt.Figure:
+    """LTE (solid) and STE (dashed) over one mesh cycle, one panel per design, a line per condition."""
+    designs = list(dict.fromkeys(lte["design"]))
+    fig, axes = _panels(len(designs))
+    for ax, design in zip(axes, designs):
+        sub = lte[lte["design"] == design]
+        for cond, part in sub.groupby("condition", sort=False):
+            line, = ax.plot(part["mesh_phase"], part["lte_um"], label=f"{cond} LTE")
+            ax.plot(part["mesh_phase"], part["ste_um"], "--", color=line.get_color(), lw=0.8, label=f"{cond} STE")
+        ax.set_title(design)
+        ax.set_xlabel("mesh phase (mesh cycles)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("transmission error along the line of action (um)")
+    axes[-1].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def load_sharing_figure(lte: pd.DataFrame, condition: str | None = None) -> plt.Figure:
+    """Load carried by each tooth pair over the mesh cycle (one condition), one panel per design."""
+    condition = condition or lte["condition"].iloc[0]
+    sub = lte[lte["condition"] == condition]
+    designs = list(dict.fromkeys(sub["design"]))
+    pair_cols = [c for c in lte.columns if c.startswith("load_pair") and c.endswith("_n")]
+    fig, axes = _panels(len(designs))
+    for ax, design in zip(axes, designs):
+        part = sub[sub["design"] == design]
+        for col in pair_cols:
+            if part[col].max() > 0:
+                ax.plot(part["mesh_phase"], part[col], label=col.removeprefix("load_").removesuffix("_n"))
+        ax.set_title(f"{design} ({condition})")
+        ax.set_xlabel("mesh phase (mesh cycles)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("normal load per tooth pair (N)")
+    fig.tight_layout()
+    return fig
+
+
+def mesh_stiffness_figure(lte: pd.DataFrame) -> plt.Figure:
+    """Secant (solid) and tangent (dotted) mesh stiffness over the mesh cycle, one panel per
+    condition, a line per design (the layout of the paper's Figure 11)."""
+    conditions = list(dict.fromkeys(lte["condition"]))
+    fig, axes = _panels(len(conditions))
+    for ax, cond in zip(axes, conditions):
+        for design, part in lte[lte["condition"] == cond].groupby("design", sort=False):
+            line, = ax.plot(part["mesh_phase"], part["stiffness_secant_n_per_m"] * 1e-6, label=f"{design} secant")
+            ax.plot(part["mesh_phase"], part["stiffness_tangent_n_per_m"] * 1e-6, ":", color=line.get_color(),
+                    label=f"{design} tangent")
+        ax.set_title(cond)
+        ax.set_xlabel("mesh phase (mesh cycles)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("mesh stiffness (N/um)")
+    axes[-1].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def pressure_map_figure(distribution: pd.DataFrame, design: str) -> plt.Figure:
+    """Contact pressure over the pinion flank (face position x roll length), the largest value
+    over the mesh cycle at each point, one panel per condition."""
+    sub = distribution[distribution["design"] == design]
+    conditions = list(dict.fromkeys(sub["condition"]))
+    fig, axes = _panels(len(conditions), width=3.6, height=4.2)
+    vmax = float(sub["pressure_mpa"].max()) if len(sub) else 1.0
+    mappable = None
+    for ax, cond in zip(axes, conditions):
+        part = sub[sub["condition"] == cond]
+        mappable = ax.scatter(part["face_mm"], part["pinion_roll_mm"], c=part["pressure_mpa"], s=6,
+                              cmap="inferno", vmin=0, vmax=vmax, marker="s")
+        ax.set_title(f"{design}: {cond}")
+        ax.set_xlabel("face position from mid-face (mm)")
+        ax.grid(alpha=0.2)
+    axes[0].set_ylabel("pinion roll length (mm)")
+    if mappable is not None:
+        fig.colorbar(mappable, ax=list(axes), label="contact pressure (MPa)")
+    return fig
+
+
+def convergence_figure(study: pd.DataFrame) -> plt.Figure:
+    """PPLTE against the number of mesh positions, a line per number of face slices."""
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for slices, part in study.groupby("face_slices"):
+        ax.plot(part["positions"], part["pplte_um"], "o-", label=f"{slices} slices")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("mesh positions per mesh cycle")
+    ax.set_ylabel("PPLTE (um)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def close(fig) -> None:
+    plt.close(fig)
