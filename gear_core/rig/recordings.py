@@ -509,20 +509,22 @@ def import_recording(folder, file: str, settings: RigSettings | None = None, *, 
 
 def recording_to_frame(recs: list[Recording]) -> pd.DataFrame:
     """Recordings as one table, one row per sample: file, segment, design, speed_rpm, torque_nm,
-    sample_rate_hz, time_s, then one ``<channel>_mps2`` column per channel. Units and provenance
-    go into ``DataFrame.attrs`` (and from there into the Parquet schema metadata)."""
+    sample_rate_hz, time_s, source_sha256 (of the CSV file), synthetic, then one ``<channel>_mps2``
+    column per channel. Units and provenance are also put in ``DataFrame.attrs``."""
     parts = []
     for r in recs:
         n = r.n_samples
         d = {"file": pd.Categorical([r.file] * n), "segment": np.full(n, r.segment, dtype=np.int32),
              "design": pd.Categorical([r.design] * n), "speed_rpm": np.full(n, r.speed_rpm),
              "torque_nm": np.full(n, r.torque_nm), "sample_rate_hz": np.full(n, r.sample_rate_hz),
-             "time_s": r.t0_s + np.arange(n) / r.sample_rate_hz}
+             "time_s": r.t0_s + np.arange(n) / r.sample_rate_hz,
+             "source_sha256": pd.Categorical([r.source_sha256] * n), "synthetic": np.full(n, bool(r.synthetic))}
         for ch, v in r.channels.items():
             d[f"{ch}_mps2"] = v
         parts.append(pd.DataFrame(d))
     df = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(
-        columns=["file", "segment", "design", "speed_rpm", "torque_nm", "sample_rate_hz", "time_s"])
+        columns=["file", "segment", "design", "speed_rpm", "torque_nm", "sample_rate_hz", "time_s", "source_sha256",
+                 "synthetic"])
     df.attrs["units"] = {"speed_rpm": "rpm", "torque_nm": "N m", "sample_rate_hz": "Hz", "time_s": "s",
                          **{c: "m/s^2" for c in df.columns if str(c).endswith("_mps2")}}
     df.attrs["provenance"] = [{"file": r.file, "segment": r.segment, "sha256": r.source_sha256,
@@ -543,5 +545,6 @@ def recording_from_frame(df: pd.DataFrame) -> list[Recording]:
                              speed_rpm=float(g["speed_rpm"].iloc[0]), torque_nm=float(g["torque_nm"].iloc[0]),
                              sample_rate_hz=float(g["sample_rate_hz"].iloc[0]), t0_s=float(g["time_s"].iloc[0]),
                              channels={c[:-5]: g[c].to_numpy(dtype=float) for c in chans if g[c].notna().all()},
-                             source_sha256=p.get("sha256", ""), synthetic=bool(p.get("synthetic", False))))
+                             source_sha256=str(g["source_sha256"].iloc[0]) if "source_sha256" in g else p.get("sha256", ""),
+                             synthetic=bool(g["synthetic"].iloc[0]) if "synthetic" in g else bool(p.get("synthetic", False))))
     return out

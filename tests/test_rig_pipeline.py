@@ -1,0 +1,90 @@
+"""Rig assets materialised with dagster.materialize into a temporary store (platform IO manager)."""
+import shutil
+from pathlib import Path
+
+import dagster as dg
+import numpy as np
+import pandas as pd
+
+from gear_core import rig as R
+from gear_core import store
+
+ROOT = Path(__file__).resolve().parents[1]
+SAMPLE = ROOT / "tests" / "data" / "rig_sample"
+EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+
+
+def _experiment_with_folder(tmp_path, folder) -> Path:
+    text = EXPERIMENT.read_text().replace('folder = "data/rig/paper_2022"', f'folder = "{folder.as_posix()}"')
+    assert folder.as_posix() in text
+    p = tmp_path / "exp.toml"
+    p.write_text(text)
+    return p
+
+
+@dg.asset(name="dynamic_response")
+def _dynamic_response() -> pd.DataFrame:
+    """Stand-in for the dynamics helper's table (same columns), from the toy harmonics."""
+    h = R.toy_acceleration_harmonics(np.arange(300.0, 30001.0, 300.0), n_orders=6)
+    g = h.groupby(["design", "condition", "speed_rpm"])["amplitude_mps2"]
+    df = g.apply(lambda a: float(np.sqrt(np.sum(a ** 2) / 2))).rename("rms_acceleration_mps2").reset_index()
+    df["direction"] = "up"
+    return df
+
+
+def test_rig_assets_materialize(tmp_path):
+    from pipelines.assets import rig as A
+    from pipelines.io_manager import GearStoreIOManager
+    from pipelines.resources import ExperimentResource
+
+    folder = tmp_path / "campaign"
+    shutil.copytree(SAMPLE, folder)
+    (folder / "runs.csv").write_text((folder / "runs.csv").read_text() + "bad.csv,original,6000,1,51200,true\n")
+    (folder / "bad.csv").write_text("pinion_bearing_mps2\n1\n2\n")
+    exp = _experiment_with_folder(tmp_path, folder)
+    root = tmp_path / "store"
+    res = {"experiment_file": ExperimentResource(path=str(exp)), "io_manager": GearStoreIOManager(root=str(root))}
+    instance = dg.DagsterInstance.ephemeral()
+
+    # the sensor registers one partition per listed recording and asks for a run each
+    ctx = dg.build_sensor_context(instance=instance, resources={"experiment_file": res["experiment_file"]})
+    out = A.rig_recordings_sensor(ctx)
+    keys = sorted(out.dynamic_partitions_requests[0].partition_keys)
+    assert keys == sorted(R.list_recordings(folder))
+    assert len(keys) == 9 and "bad.csv" in keys
+    instance.add_dynamic_partitions("rig_recordings", keys)
+
+    for k in keys:
+        r = dg.materialize([A.rig_recordings], partition_key=k, resources=res, instance=instance)
+        assert r.success
+    assert (folder / "rejected" / "bad.csv.error.txt").is_file()
+    rec = store.load("rig_recordings/original_12000rpm.csv", store_root=root)
+    assert {"pinion_bearing_mps2", "gear_bearing_mps2", "time_s", "source_sha256"} <= set(rec.columns)
+    assert len(rec) == 5120
+    assert store.units_of("rig_recordings/original_12000rpm.csv", store_root=root).get("pinion_bearing_mps2")
+    assert len(store.load("rig_recordings/bad.csv", store_root=root)) == 0
+
+    r = dg.materialize([A.rig_recordings, A.rig_rms, A.rig_speed_frequency_map, A.test_vs_simulation,
+                        _dynamic_response], selection=["rig_rms", "rig_speed_frequency_map", "test_vs_simulation",
+                                                       "dynamic_response"], resources=res, instance=instance)
+    assert r.success
+    rms = store.load("rig_rms", store_root=root)
+    assert len(rms) == 16 and set(rms["design"]) == {"original", "optimum"}
+    # the asset gives the same numbers as the command-line processing of the same folder
+    direct = R.process_campaign(folder, R.RigSettings.from_experiment(res["experiment_file"].load()),
+                                move_rejected=False).rms
+    m = rms.merge(direct, on=["file", "channel"])
+    np.testing.assert_allclose(m["rms_mps2_x"], m["rms_mps2_y"], rtol=1e-12)
+    mp = store.load("rig_speed_frequency_map", store_root=root)
+    assert {"speed_rpm", "frequency_hz", "psd_mps2_sq_per_hz"} <= set(mp.columns)
+    cmp_ = store.load("test_vs_simulation", store_root=root)
+    assert set(cmp_["source"]) == {"test", "simulation"}
+    assert cmp_.groupby(["design", "source"])["normalised"].max().round(12).eq(1.0).all()
+
+
+def test_definitions_collect_rig_assets_and_sensor():
+    from pipelines.definitions import defs
+
+    keys = {k.to_user_string() for k in defs.resolve_asset_graph().get_all_asset_keys()}
+    assert {"rig_recordings", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation"} <= keys
+    assert defs.resolve_sensor_def("rig_recordings_sensor").default_status == dg.DefaultSensorStatus.STOPPED
