@@ -22,7 +22,8 @@ from gear_core.optimize.grid import compare_with_grid, evaluate_grid, grid_best
 from gear_core.optimize.problem import (EvaluationCache, EvaluationError, Evaluator, LTCAEvaluator,
                                         OptimizationError,
                                         Problem, SearchSpace, evaluator_for_experiment)
-from gear_core.optimize.run import OptimizationResult, optimize_experiment
+from gear_core.optimize.run import (OptimizationResult, design_from_table, optimize_experiment,
+                                    optimum_table, with_optimum)
 from gear_core.optimize.study import (best_trial, design_toml, normalise_storage_url, open_storage,
                                       pareto_table, run_study, study_name, trials_table)
 
@@ -32,5 +33,5 @@ __all__ = [
     "OptimizationResult", "Problem", "SearchSpace", "best_trial", "compare_with_grid",
     "design_toml", "evaluate_grid", "evaluator_for_experiment", "grid_best",
     "normalise_storage_url", "open_storage", "optimize_experiment", "pareto_table", "run_study",
-    "study_name", "trials_table",
+    "study_name", "trials_table", "design_from_table", "optimum_table", "with_optimum",
 ]

@@ -136,3 +136,40 @@ def optimize_experiment(exp: Experiment, *, evaluator: Evaluator | None = None, 
     problem.cache.save()
     return OptimizationResult(problem, sampler, study_name(problem, "single", sampler, s), table,
                               pareto, multi_table, optimum, best, grid_df, comparison, elapsed)
+
+
+def optimum_table(design: Design, name: str = "optimum") -> pd.DataFrame:
+    """A design as a tidy table, one row per member (``design``, ``member``, tip-relief kind,
+    amount, length, crowning); ``design_from_table`` reads it back."""
+    rows = []
+    for member in ("pinion", "gear"):
+        mod = getattr(design, member)
+        r = mod.tip_relief
+        rows.append({"design": name, "member": member,
+                     "tip_relief_kind": r.kind if r else "",
+                     "tip_relief_amount_um": r.amount_um if r else 0.0,
+                     "tip_relief_length_mm": r.length_mm if r and r.length_mm is not None else float("nan"),
+                     "crowning_um": mod.crowning_um})
+    return pd.DataFrame(rows)
+
+
+def design_from_table(df: pd.DataFrame, name: str = "optimum") -> Design:
+    """Inverse of :func:`optimum_table`."""
+    from gear_core.config import FlankModification, TipRelief
+
+    parts = {}
+    rows = df[df["design"] == name]
+    if rows.empty:
+        raise OptimizationError(f"no design {name!r} in the table")
+    for r in rows.to_dict("records"):
+        relief = None
+        if r["tip_relief_kind"]:
+            relief = TipRelief(kind=r["tip_relief_kind"], amount_um=float(r["tip_relief_amount_um"]),
+                               length_mm=float(r["tip_relief_length_mm"]))
+        parts[r["member"]] = FlankModification(tip_relief=relief, crowning_um=float(r["crowning_um"]))
+    return Design(**parts)
+
+
+def with_optimum(exp: Experiment, table: pd.DataFrame, name: str = "optimum") -> Experiment:
+    """The experiment with the optimised design added to ``designs`` (for the later stages)."""
+    return exp.model_copy(update={"designs": {**exp.designs, name: design_from_table(table, name)}})

@@ -1,0 +1,208 @@
+"""Optimisation assets (group "optimisation"): thin wrappers around gear_core.optimize.
+
+objective_grid      eq. (1) on every (C_a, L_a) grid point with the LTCA: the ground truth.
+optimization_study  the weighted-sum study (NSGA-II, the paper's GA, and TPE to compare), trials
+                    table; the grid warms its evaluation cache; landscape + convergence figures.
+pareto_front        NSGA-II over the conditions' PPLTEs: the Pareto front; figure.
+optimum_design      the best design of the study as design ``optimum`` (one row per member); use
+                    :func:`gear_core.optimize.with_optimum` to add it to an experiment.
+
+The studies live in Optuna storage (default: a journal file under the store, ``<store>/optuna``;
+``storage`` config: an RDB URL such as ``postgresql://...`` for several machines), so a killed
+run resumes where it stopped. The study assets carry the op tag ``gearcore/study`` and
+``optimisation_job`` the run tag of the same name (one study at a time, dagster.yaml).
+"""
+
+
+import os
+
+import dagster as dg
+import pandas as pd
+
+from gear_core.optimize import (EvaluationCache, Problem, compare_with_grid, evaluate_grid,
+                                evaluator_for_experiment, grid_best, optimum_table, pareto_table,
+                                run_study, study_name, trials_table)
+from gear_core.optimize.figures import convergence_png, landscape_png, pareto_png
+
+from ..io_manager import versioned
+from ..resources import ExperimentResource, StoreResource
+from .geometry import _experiment
+
+GROUP = "optimisation"
+CODE_VERSION = "opt-1"
+STUDY_TAG = "gearcore/study"
+COMPLIANCE = dg.AssetKey("tooth_compliance")
+
+
+class OptimizationConfig(dg.Config):
+    """Study settings (defaults from the experiment's [optimization] table)."""
+
+    trials: int = 0                 # 0: optimization.trials
+    seed: int = -1                  # -1: optimization.seed
+    workers: int = int(os.environ.get("GEARCORE_OPT_WORKERS", "2"))
+    storage: str = os.environ.get("GEARCORE_OPT_STORAGE", "")   # "": journal file under the store
+    evaluator: str = "ltca"         # "analytic": cheap stand-in (tests, demos)
+    compare_tpe: bool = True
+
+
+def _problem(exp, config: OptimizationConfig, store: StoreResource, grid: pd.DataFrame | None = None):
+    evaluator = evaluator_for_experiment(exp, config.evaluator)
+    if hasattr(evaluator, "store_root"):
+        evaluator.store_root = store.path()
+    cache = EvaluationCache()
+    if grid is not None and len(grid):
+        ok = grid[grid["fail_reason"] == ""] if "fail_reason" in grid else grid
+        cache.update_from_table(ok, mark_new=False)
+    return Problem.from_experiment(exp, evaluator, cache=cache)
+
+
+def _settings(exp, config: OptimizationConfig):
+    trials = config.trials or exp.optimization.trials
+    seed = exp.optimization.seed if config.seed < 0 else config.seed
+    return trials, seed, (config.storage or None)
+
+
+def _png_meta(store: StoreResource, asset: str, df: pd.DataFrame, name: str, data: bytes) -> dg.MetadataValue:
+    from gear_core import store as gear_store
+
+    res = store.write_file(asset, gear_store.version_of(df), f"{name}.png", data)
+    return dg.MetadataValue.path(str(res.path))
+
+
+@dg.asset(
+    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna"},
+    deps=[COMPLIANCE], op_tags={STUDY_TAG: "objective_grid"},
+    description="Ground truth of the tip-relief optimisation: eq. (1) (weighted PPLTE, the base "
+                "design scores the sum of the weights) at every C_a step x every L_a grid point "
+                "(26 x 151 = 3926 designs for the paper), one row per (design point, condition).",
+)
+def objective_grid(context: dg.AssetExecutionContext, config: OptimizationConfig, experiment: pd.DataFrame,
+                   experiment_file: ExperimentResource, store: StoreResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    problem = _problem(exp, config, store)
+    grid = evaluate_grid(problem, workers=config.workers)
+    best = grid_best(grid)
+    n_points = int(grid.drop_duplicates(["tip_relief_amount_um", "la_index"]).shape[0])
+    return versioned(grid, {
+        "grid_best_objective": float(best["objective"]),
+        "grid_best_tip_relief_amount_um": int(best["tip_relief_amount_um"]),
+        "grid_best_tip_relief_length_mm": float(best["tip_relief_length_mm"]),
+        "n_designs": n_points, "n_failed": int((grid["fail_reason"] != "").sum() // max(1, len(problem.conditions))),
+        "evaluator": problem.evaluator_name,
+    })
+
+
+@dg.asset(
+    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna"},
+    deps=[COMPLIANCE], op_tags={STUDY_TAG: "weighted_sum"},
+    description="Weighted-sum tip-relief study (paper eq. 1) with NSGA-II (a GA, like the paper) "
+                "and TPE: every trial, one row per (trial, condition), with the running best. "
+                "Resumable Optuna study; the grid's evaluations are reused.",
+)
+def optimization_study(context: dg.AssetExecutionContext, config: OptimizationConfig,
+                       experiment: pd.DataFrame, objective_grid: pd.DataFrame,
+                       experiment_file: ExperimentResource, store: StoreResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    problem = _problem(exp, config, store, objective_grid)
+    trials, seed, storage = _settings(exp, config)
+    tables, names = {}, {}
+    for sampler in (("nsga2", "tpe") if config.compare_tpe else ("nsga2",)):
+        study = run_study(problem, mode="single", sampler=sampler, n_trials=trials, seed=seed,
+                          storage=storage, workers=config.workers, store_root=store.path())
+        tables[sampler] = trials_table(study, problem, sampler=sampler, mode="single")
+        names[sampler] = study.study_name
+        context.log.info(f"study {study.study_name}: best {study.best_value:.5f}")
+    df = pd.concat(tables.values(), ignore_index=True)
+    cmp = compare_with_grid(tables, objective_grid).set_index("optimiser")
+    ga = cmp.loc["nsga2"]
+    best = {s: (int(cmp.loc[s, "best_tip_relief_amount_um"]), float(cmp.loc[s, "best_tip_relief_length_mm"]))
+            for s in cmp.index if pd.notna(cmp.loc[s].get("best_objective"))}
+    meta = {
+        "best_objective": float(ga["best_objective"]),
+        "n_trials": int(ga["n_trials"]),
+        "n_failed": int(ga["n_failed"]),
+        "best_tip_relief_amount_um": int(ga["best_tip_relief_amount_um"]),
+        "best_tip_relief_length_mm": float(ga["best_tip_relief_length_mm"]),
+        "grid_best_objective": float(ga["grid_objective"]),
+        "gap_percent": float(ga["gap_percent"]),
+        "comparison": dg.MetadataValue.md(cmp.reset_index().to_markdown(index=False)
+                                          if _has_tabulate() else cmp.to_string()),
+        "studies": dg.MetadataValue.json(names),
+        "landscape": _png_meta(store, "optimization_study", df, "landscape",
+                               landscape_png(objective_grid, best)),
+        "convergence": _png_meta(store, "optimization_study", df, "convergence",
+                                 convergence_png(tables, float(ga["grid_objective"]))),
+    }
+    if pd.notna(ga["trials_to_within_1_percent"]):
+        meta["trials_to_within_1_percent"] = int(ga["trials_to_within_1_percent"])
+    if "tpe" in cmp.index:
+        meta["tpe_best_objective"] = float(cmp.loc["tpe", "best_objective"])
+        meta["tpe_gap_percent"] = float(cmp.loc["tpe", "gap_percent"])
+    return versioned(df, meta)
+
+
+def _has_tabulate() -> bool:
+    try:
+        import tabulate  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+@dg.asset(
+    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna"},
+    deps=[COMPLIANCE], op_tags={STUDY_TAG: "pareto"},
+    description="Multi-objective NSGA-II over the PPLTEs of the weighted conditions: the Pareto "
+                "front (constraint-aware), one row per (front point, condition).",
+)
+def pareto_front(context: dg.AssetExecutionContext, config: OptimizationConfig, experiment: pd.DataFrame,
+                 objective_grid: pd.DataFrame, experiment_file: ExperimentResource,
+                 store: StoreResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    problem = _problem(exp, config, store, objective_grid)
+    trials, seed, storage = _settings(exp, config)
+    study = run_study(problem, mode="multi", sampler="nsga2", n_trials=trials, seed=seed,
+                      storage=storage, workers=config.workers, store_root=store.path())
+    front = pareto_table(study, problem)
+    all_trials = trials_table(study, problem, sampler="nsga2", mode="multi")
+    return versioned(front, {
+        "pareto_size": int(front["trial"].nunique()) if len(front) else 0,
+        "n_trials": int(all_trials["trial"].nunique()),
+        "study": study.study_name,
+        "figure": _png_meta(store, "pareto_front", front, "pareto", pareto_png(front, all_trials)),
+    })
+
+
+@dg.asset(
+    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+    automation_condition=dg.AutomationCondition.eager(),
+    description="The optimum of the weighted-sum GA study as design `optimum` (base design with "
+                "the best tip relief), one row per member; the TOML snippet is in the metadata. "
+                "gear_core.optimize.with_optimum(exp, table) adds it to an experiment.",
+)
+def optimum_design(context: dg.AssetExecutionContext, experiment: pd.DataFrame,
+                   optimization_study: pd.DataFrame, experiment_file: ExperimentResource) -> dg.Output:
+    exp = _experiment(experiment, experiment_file)
+    ga = optimization_study[optimization_study["sampler"] == "nsga2"]
+    ok = ga[(ga["state"] == "COMPLETE") & ga["feasible"]]
+    best = ok.loc[ok["objective"].idxmin()]
+    design = exp.designs[exp.optimization.base_design].with_tip_relief(
+        exp.optimization.apply_to, exp.optimization.relief_kind,
+        float(best["tip_relief_amount_um"]), float(best["tip_relief_length_mm"]))
+    from gear_core.optimize import design_toml
+
+    df = optimum_table(design, "optimum")
+    return versioned(df, {
+        "best_objective": float(best["objective"]),
+        "tip_relief_amount_um": float(best["tip_relief_amount_um"]),
+        "tip_relief_length_mm": float(best["tip_relief_length_mm"]),
+        "trial": int(best["trial"]),
+        "toml": dg.MetadataValue.md(f"```toml\n{design_toml(design)}```"),
+    })
+
+
+optimisation_job = dg.define_asset_job(
+    "optimisation", selection=dg.AssetSelection.groups(GROUP), tags={STUDY_TAG: "tip_relief"},
+    description="The tip-relief optimisation (grid, studies, Pareto front, optimum); one at a time "
+                "(run tag gearcore/study, see dagster.yaml).",
+)

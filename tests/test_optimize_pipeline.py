@@ -1,0 +1,58 @@
+"""Optimisation assets materialised into a temporary store (analytic evaluator, few trials)."""
+
+from pathlib import Path
+
+import dagster as dg
+import pandas as pd
+import pytest
+
+from gear_core import store
+from gear_core.config import load_experiment
+
+ROOT = Path(__file__).resolve().parents[1]
+EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+
+
+def test_materialize_optimisation_chain(tmp_path, monkeypatch):
+    from gear_core.optimize import design_from_table, with_optimum
+    from pipelines.assets import geometry, optimization
+    from pipelines.io_manager import GearStoreIOManager
+    from pipelines.resources import ExperimentResource, StoreResource
+
+    root = tmp_path / "store"
+    monkeypatch.setenv("GEARCORE_STORE", str(root))
+    resources = {"experiment_file": ExperimentResource(path=str(EXPERIMENT)),
+                 "store": StoreResource(root=str(root)), "io_manager": GearStoreIOManager(root=str(root))}
+    cfg = {"trials": 120, "workers": 1, "evaluator": "analytic", "compare_tpe": True}
+    run_config = {"ops": {name: {"config": cfg} for name in
+                          ("objective_grid", "optimization_study", "pareto_front")}}
+    assets = [geometry.experiment, optimization.objective_grid, optimization.optimization_study,
+              optimization.pareto_front, optimization.optimum_design]
+    instance = dg.DagsterInstance.ephemeral()
+    result = dg.materialize(assets, resources=resources, run_config=run_config, instance=instance)
+    assert result.success
+
+    mats = {e.asset_key.to_user_string(): e.materialization.metadata
+            for e in result.get_asset_materialization_events()}
+    study_meta = mats["optimization_study"]
+    assert isinstance(study_meta["best_objective"].value, float)
+    assert study_meta["n_trials"].value == 120
+    assert study_meta["grid_best_objective"].value == pytest.approx(0.816)
+    for key in ("landscape", "convergence"):
+        assert Path(study_meta[key].value).read_bytes()[:4] == b"\x89PNG"
+    assert Path(mats["pareto_front"]["figure"].value).exists()
+    assert mats["pareto_front"]["pareto_size"].value >= 1
+
+    trials = store.load("optimization_study", store_root=root)
+    assert set(trials["sampler"]) == {"nsga2", "tpe"}
+    grid = store.load("objective_grid", store_root=root)
+    assert grid.drop_duplicates(["tip_relief_amount_um", "la_index"]).shape[0] == 3926
+    table = store.load("optimum_design", store_root=root)
+    design = design_from_table(table)
+    ga = trials[(trials["sampler"] == "nsga2") & (trials["state"] == "COMPLETE")]
+    best = ga.loc[ga["objective"].idxmin()]
+    assert design.pinion.tip_relief.amount_um == best["tip_relief_amount_um"]
+    assert design.gear.tip_relief.length_mm == best["tip_relief_length_mm"]
+    exp = with_optimum(load_experiment(EXPERIMENT), table)
+    assert "optimum" in exp.designs and exp.designs["optimum"] == design
+    assert (root / "optuna").is_dir()                                  # default journal storage
