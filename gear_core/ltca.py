@@ -302,6 +302,7 @@ class ContactModel:
         """Fast path for the optimiser: PPLTE and contact figures per condition, all conditions
         solved in one batch (superposed separation)."""
         seps = [self.separation(design, c) for c in conditions.values()]
+        corner = np.concatenate([s.corner for s in seps])
         state = self.solve_batch(*(np.concatenate([getattr(s, a) for s in seps])
                                    for a in ("gap_m", "pinion_roll_m", "gear_roll_m", "corner")), self.force_n)
         n = self.grid.pinion_angle_rad.size
@@ -314,7 +315,8 @@ class ContactModel:
                 "condition": name,
                 "pplte_um": float(np.ptp(lte) * 1e6),
                 "pplte_elastic_um": float(np.ptp(lte - ste) * 1e6),
-                "max_contact_pressure_mpa": float(_pressure_pa(loads, state.half_width_m[sl], self.grid.face_step_m).max() * 1e-6),
+                "max_contact_pressure_mpa": float(np.where(
+                    corner[sl], 0.0, _pressure_pa(loads, state.half_width_m[sl], self.grid.face_step_m)).max() * 1e-6),
                 "max_pair_load_n": float(loads.sum(axis=2).max()),
                 "effective_contact_ratio": _effective_contact_ratio(loads),
                 "mean_mesh_stiffness_n_per_m": float(np.mean(self.force_n / np.maximum(lte - ste, 1e-15))),
@@ -398,7 +400,8 @@ class LTCAResult:
             "mean_lte_um": float(lte.mean() * 1e6),
             "mean_mesh_stiffness_n_per_m": float(lte_df["stiffness_secant_n_per_m"].mean()),
             "mean_tangent_stiffness_n_per_m": float(lte_df["stiffness_tangent_n_per_m"].mean()),
-            "max_contact_pressure_mpa": float(pressure.max() * 1e-6),
+            "max_contact_pressure_mpa": float(np.where(sep.corner, 0.0, pressure).max() * 1e-6),
+            "max_corner_pressure_mpa": float(np.where(sep.corner, pressure, 0.0).max() * 1e-6),
             "max_pair_load_n": float(pair_load.max()),
             "effective_contact_ratio": _effective_contact_ratio(state.loads_n),
             "corner_contact": bool((loaded & sep.corner).any()),

@@ -6,6 +6,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 
@@ -72,24 +73,33 @@ def mesh_stiffness_figure(lte: pd.DataFrame) -> plt.Figure:
     return fig
 
 
-def pressure_map_figure(distribution: pd.DataFrame, design: str) -> plt.Figure:
-    """Contact pressure over the pinion flank (face position x roll length), the largest value
-    over the mesh cycle at each point, one panel per condition."""
-    sub = distribution[distribution["design"] == design]
-    conditions = list(dict.fromkeys(sub["condition"]))
+def pressure_map_figure(distribution: pd.DataFrame, design: str, roll_bins: int = 60) -> plt.Figure:
+    """Contact pressure over the pinion flank (face position x roll length): the largest value
+    over the mesh cycle in each cell, one panel per condition. Corner contacts are left out
+    (their pressure depends on the edge rounding, see ltca.TIP_EDGE_RADIUS_COEF)."""
+    sub = distribution[(distribution["design"] == design) & ~distribution["corner_contact"]]
+    conditions = list(dict.fromkeys(distribution.loc[distribution["design"] == design, "condition"]))
     fig, axes = _panels(len(conditions), width=3.6, height=4.2)
     vmax = float(sub["pressure_mpa"].max()) if len(sub) else 1.0
-    mappable = None
+    lo, hi = (sub["pinion_roll_mm"].min(), sub["pinion_roll_mm"].max()) if len(sub) else (0.0, 1.0)
+    edges = np.linspace(lo, hi + 1e-9, roll_bins + 1)
+    image = None
     for ax, cond in zip(axes, conditions):
         part = sub[sub["condition"] == cond]
-        mappable = ax.scatter(part["face_mm"], part["pinion_roll_mm"], c=part["pressure_mpa"], s=6,
-                              cmap="inferno", vmin=0, vmax=vmax, marker="s")
+        slices = np.sort(distribution["face_slice"].unique())
+        face = distribution.groupby("face_slice")["face_mm"].first().reindex(slices).to_numpy()
+        cells = np.zeros((roll_bins, slices.size))
+        rows = np.clip(np.digitize(part["pinion_roll_mm"], edges) - 1, 0, roll_bins - 1)
+        np.maximum.at(cells, (rows, np.searchsorted(slices, part["face_slice"])), part["pressure_mpa"].to_numpy())
+        dz = face[1] - face[0] if face.size > 1 else 1.0
+        image = ax.imshow(np.ma.masked_equal(cells, 0.0), origin="lower", aspect="auto", cmap="inferno",
+                          vmin=0, vmax=vmax, extent=(face[0] - dz / 2, face[-1] + dz / 2, edges[0], edges[-1]))
         ax.set_title(f"{design}: {cond}")
-        ax.set_xlabel("face position from mid-face (mm)")
+        ax.set_xlabel("face position (mm)")
         ax.grid(alpha=0.2)
     axes[0].set_ylabel("pinion roll length (mm)")
-    if mappable is not None:
-        fig.colorbar(mappable, ax=list(axes), label="contact pressure (MPa)")
+    if image is not None:
+        fig.colorbar(image, ax=list(axes), label="contact pressure (MPa)")
     return fig
 
 
