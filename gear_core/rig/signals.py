@@ -145,13 +145,27 @@ def order_band_rms(x, sample_rate_hz: float, speed_rpm: float, pinion_teeth: int
 
 
 def spectrum_psd(x, sample_rate_hz: float, resolution_hz: float = 25.0):
-    """One-sided Welch power spectral density of the detrended signal.
+    """One-sided Welch power spectral density (same estimate as ``scipy.signal.welch`` with
+    window='hann', detrend='linear', 50 percent overlap, scaling='density'), vectorised.
 
-    Hann window, segments of fs/resolution samples (at most the record length), 50 percent
-    overlap. Returns (frequency_hz, psd in (m/s^2)^2/Hz).
+    Segments of nper = 2^ceil(log2(fs / resolution)) samples (at most the record length); each is
+    linearly detrended, Hann-windowed, P_k = c |X_k|^2 / (fs sum w^2) with c = 2 except at DC and
+    Nyquist, averaged over segments. Returns (frequency_hz, psd in (m/s^2)^2/Hz).
     """
     x = np.asarray(x, dtype=float)
-    nper = int(min(x.shape[-1], 2 ** int(np.ceil(np.log2(sample_rate_hz / resolution_hz)))))
-    f, p = _sig.welch(x, fs=sample_rate_hz, window="hann", nperseg=nper, noverlap=nper // 2,
-                      detrend="linear", axis=-1)
-    return f, p
+    n = x.shape[-1]
+    nper = int(min(n, 2 ** int(np.ceil(np.log2(sample_rate_hz / resolution_hz)))))
+    step = max(1, nper // 2)
+    nseg = 1 + (n - nper) // step
+    idx = np.arange(nper)[None, :] + step * np.arange(nseg)[:, None]
+    seg = x[..., idx]                                              # (..., nseg, nper)
+    t = np.arange(nper) - 0.5 * (nper - 1)
+    seg = seg - seg.mean(axis=-1, keepdims=True)
+    seg = seg - ((seg @ t) / (t @ t))[..., None] * t
+    w = _sig.get_window("hann", nper)
+    X2 = np.abs(np.fft.rfft(seg * w, axis=-1)) ** 2
+    p = X2.mean(axis=-2) / (sample_rate_hz * np.sum(w * w))
+    p[..., 1:] *= 2.0
+    if nper % 2 == 0:
+        p[..., -1] /= 2.0
+    return np.fft.rfftfreq(nper, 1.0 / sample_rate_hz), p

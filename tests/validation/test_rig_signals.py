@@ -118,3 +118,12 @@ def test_flat_noise_free_rig_returns_the_model_rms(tmp_path):
     got = res.rms.set_index(["design", "speed_rpm"])["rms_mps2"]
     for key, v in model.items():
         assert got.loc[key] == pytest.approx(v, rel=0.005)
+
+
+@pytest.mark.parametrize("n", [51200, 3000])
+def test_vectorised_welch_equals_scipy(n):
+    x = np.random.default_rng(0).standard_normal((2, n)) + np.sin(np.arange(n) * 0.3)
+    f, p = S.spectrum_psd(x, FS, 25.0)
+    f2, p2 = sig.welch(x, fs=FS, window="hann", nperseg=min(n, 2048), noverlap=min(n, 2048) // 2, detrend="linear")
+    np.testing.assert_allclose(f, f2)
+    np.testing.assert_allclose(p, p2, rtol=1e-10)
