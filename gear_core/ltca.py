@@ -39,8 +39,8 @@ import pandas as pd
 from . import contact
 from .compliance import ToothCompliance, build_tooth_compliance
 from .config import Condition, Design, Experiment, LTCASettings
-from .geometry import Pair, flank_deviation_m, pair_from_experiment
-from .tca import MeshGrid, Separation, mesh_grid, separation
+from .geometry import Pair, pair_from_experiment
+from .tca import MeshGrid, Separation, mesh_grid, separation, superposed_separation
 
 #: radius of the rounded tip edge used for the Hertz half-width of a corner contact
 TIP_EDGE_RADIUS_COEF = 0.02   # x module
@@ -183,18 +183,13 @@ class ContactModel:
     def separation(self, design: Design, condition: Condition, exact: bool = False) -> Separation:
         """Separation of the modified flanks.
 
-        exact: from the 3D modified surfaces (``tca.separation``). Otherwise by superposition:
-        the unmodified 3D separation plus the normal deviations of both flanks at the closest
-        points, which is exact to first order in the deviations (the closest points move by a
-        second-order amount); VALIDATION.md compares the two.
+        exact: from the 3D modified surfaces (``tca.separation``). Otherwise the unmodified 3D
+        separation (cached per condition) with the modifications added by
+        ``tca.superposed_separation``; VALIDATION.md compares the two.
         """
         if exact:
             return separation(self.pair, design, condition, self.grid)
-        base = self.base_separation(condition)
-        face = self.grid.face_m[None, None, :]
-        dev = flank_deviation_m(self.pair.pinion, design.pinion, base.pinion_roll_m, face) \
-            + flank_deviation_m(self.pair.gear, design.gear, base.gear_roll_m, face)
-        return Separation(base.grid, base.gap_m + dev, base.pinion_roll_m, base.gear_roll_m, base.corner)
+        return superposed_separation(self.base_separation(condition), self.pair, design)
 
     # ---------------------------------------------------------------- solve
     def _structure_table(self, name: str):

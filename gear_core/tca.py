@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from .config import Condition, Design, FlankModification
-from .geometry import Member, Pair, flank_deviation_m, involute, involute_point
+from .geometry import Member, Pair, flank_deviation_m, involute, involute_point, relief_start_roll_m
 
 
 @dataclass(frozen=True)
@@ -161,15 +161,24 @@ def _distance_to_flank(member: Member, mod: FlankModification, x, y, face, tooth
     return rb * (zeta - zeta0) + flank_deviation_m(member, mod, roll, face), roll
 
 
-def _minimise(fun, u0, lo, hi, iterations=8, h=2e-7):
-    """Vectorised Newton search for the minimum of fun(u) on [lo, hi] (clipped)."""
-    u = np.clip(u0, lo, hi)
-    for _ in range(iterations):
-        fm, f0, fp = fun(u - h), fun(u), fun(u + h)
-        d1 = (fp - fm) / (2 * h)
-        d2 = np.maximum((fp - 2 * f0 + fm) / h**2, 1e-3)
-        u = np.clip(u - d1 / d2, lo, hi)
-    return u
+def _minimise(fun, u0, lo, hi, span=1e-3, tol=1e-11):
+    """Vectorised golden-section search for the minimum of fun(u) on [u0 - span, u0 + span]
+    clipped to [lo, hi]. The gap along a flank is convex (a convex geometric separation plus
+    convex tip reliefs) but has kinks at the relief starts, where Newton's method stalls."""
+    a = np.clip(u0 - span, lo, hi)
+    b = np.clip(u0 + span, lo, hi)
+    ratio = (math.sqrt(5) - 1) / 2
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = fun(c), fun(d)
+    for _ in range(int(math.ceil(math.log(tol / (2 * span)) / math.log(ratio)))):
+        left = fc < fd            # the minimum lies in [a, d]
+        a, b = np.where(left, a, c), np.where(left, d, b)
+        c_new = np.where(left, b - ratio * (b - a), d)
+        d_new = np.where(left, c, a + ratio * (b - a))
+        f_new = fun(np.where(left, c_new, d_new))
+        fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
+        c, d = c_new, d_new
+    return 0.5 * (a + b)
 
 
 @dataclass(frozen=True)
@@ -186,6 +195,7 @@ class Separation:
     pinion_roll_m: np.ndarray
     gear_roll_m: np.ndarray
     corner: np.ndarray
+    expansion: dict | None = None   # local second-order model of the gap (see separation)
 
     @property
     def ste_m(self) -> np.ndarray:
@@ -213,34 +223,110 @@ def separation(pair: Pair, design: Design, condition: Condition, grid: MeshGrid)
         xg, yg, zg = kin.to_gear(x, y, face)
         return _distance_to_flank(g, design.gear, xg, yg, zg, gamma)
 
+    def gear_face(u):     # face coordinate, in the gear's own frame, of the pinion point at u
+        x, y = _flank_points(p, design.pinion, u, face, beta)
+        return kin.to_gear(x, y, face)[2]
+
+    def pinion_face(u):   # face coordinate, in the pinion frame, of the gear point at u
+        xg, yg = _flank_points(g, design.gear, u, face, gamma)
+        return kin.to_pinion(xg, yg, face)[2]
+
     def gear_side(u):     # gear flank point at roll u -> distance to the pinion flank
         xg, yg = _flank_points(g, design.gear, u, face, gamma)
         x, y, z = kin.to_pinion(xg, yg, face)
         dist, roll = _distance_to_flank(p, design.pinion, x, y, z, beta)
-        return dist, roll, x, y
+        # The TE is the gear lag with the pinion held (DESIGN.md section 3). A distance along
+        # the pinion normal is closed by the gear's rotation at the rate of that normal's moment
+        # arm about O2, not r_b2, once the common normal leaves the line of action.
+        psi_t = np.arctan2(x, y) - np.arccos(np.clip(p.base_radius_m / np.hypot(x, y), -1, 1))
+        arm2 = np.abs(x * -np.sin(psi_t) - (y - pair.center_distance_m) * np.cos(psi_t))
+        return dist * g.base_radius_m / arm2, roll
 
     u1 = _minimise(lambda u: pinion_side(u)[0], nominal, lo1, hi1)
     gap1, roll2_of_1 = pinion_side(u1)
     ok1 = (roll2_of_1 >= lo2 - 1e-9) & (roll2_of_1 <= hi2 + 1e-9)
     u2 = _minimise(lambda u: gear_side(u)[0], L - nominal, lo2, hi2)
-    gap2, roll1_of_2, x2, y2 = gear_side(u2)
+    gap2, roll1_of_2 = gear_side(u2)
     ok2 = (roll1_of_2 >= lo1 - 1e-9) & (roll1_of_2 <= hi1 + 1e-9)
-    # The TE is the gear lag with the pinion held (DESIGN.md section 3). A distance along the
-    # pinion normal is closed by the gear's rotation at the rate of that normal's moment arm
-    # about O2, not r_b2, once the common normal leaves the line of action (a gear tip corner).
-    psi_t = np.arctan2(x2, y2) - np.arccos(np.clip(p.base_radius_m / np.hypot(x2, y2), -1, 1))
-    arm2 = np.abs(x2 * -np.sin(psi_t) - (y2 - pair.center_distance_m) * np.cos(psi_t))
-    gap2 = gap2 * g.base_radius_m / arm2
 
     # the pinion-side search is exact wherever it lands on the gear involute; the gear side only
     # adds the contacts of the gear tip corner outside it
-    use1 = ok1
     gap = np.where(ok1, gap1, np.where(ok2, gap2, np.inf))
-    roll1 = np.where(use1, u1, roll1_of_2)
-    roll2 = np.where(use1, roll2_of_1, u2)
+    roll1 = np.where(ok1, u1, roll1_of_2)
+    roll2 = np.where(ok1, roll2_of_1, u2)
     tol = 1e-9
     corner = (np.abs(roll1 - hi1) < tol) | (np.abs(roll2 - hi2) < tol)
-    return Separation(grid, gap, roll1, roll2, corner & np.isfinite(gap))
+    # local model gap(u) = gap* + curvature (u - u*)^2 / 2 along the searched flank, with the
+    # other flank's roll moving at rate du_other/du: lets a modification be added later without
+    # repeating the 3D search (superposed_separation)
+    k1, j1 = _expansion(pinion_side, u1)
+    k2, j2 = _expansion(gear_side, u2)
+    expansion = {"pinion_side": ok1, "curvature_per_m": np.where(ok1, k1, k2), "roll_rate": np.where(ok1, j1, j2),
+                 "pinion_face_m": np.where(ok1, face, pinion_face(u2)), "gear_face_m": np.where(ok1, gear_face(u1), face)}
+    return Separation(grid, gap, roll1, roll2, corner & np.isfinite(gap), expansion)
+
+
+def _expansion(side, u, h=5e-6):
+    """Second derivative of the gap and first derivative of the other roll along the searched
+    flank (central differences; both smooth on the unmodified flanks)."""
+    fm, rm = side(u - h)
+    f0, _ = side(u)
+    fp, rp = side(u + h)
+    return (fp - 2 * f0 + fm) / h**2, (rp - rm) / (2 * h)
+
+
+def superposed_separation(base: Separation, pair: Pair, design: Design) -> Separation:
+    """Separation of a modified design from the unmodified one, without a new 3D search.
+
+    Along the searched flank the unmodified gap is g*(u) = g* + k (u - u*)^2 / 2 and the other
+    flank's roll is r* + j (u - u*) (``Separation.expansion``). The tip reliefs are linear or
+    parabolic in roll, so g*(u) + delta_own(u) + delta_other(r(u)) is quadratic between the
+    relief starts: its minimum over u is one of the piece vertices, the kinks or the flank ends,
+    all evaluated in closed form. Exact to the third order of the contact point's shift (the
+    modifications move it by up to C_a R / L_a, a tenth of a millimetre for the paper's relief,
+    which is why the first-order sum of deviations at the unmodified contact point is not enough).
+    """
+    e = base.expansion
+    face1, face2 = e["pinion_face_m"], e["gear_face_m"]
+    p, g = pair.pinion, pair.gear
+    side1 = e["pinion_side"]
+    u0 = np.where(side1, base.pinion_roll_m, base.gear_roll_m)
+    r0 = np.where(side1, base.gear_roll_m, base.pinion_roll_m)
+    k, j = e["curvature_per_m"], e["roll_rate"]
+    lo = np.where(side1, max(p.form_roll_length_m, 0.0), max(g.form_roll_length_m, 0.0))
+    hi = np.where(side1, p.tip_roll_length_m, g.tip_roll_length_m)
+
+    def deviation(u):
+        r = r0 + j * (u - u0)
+        roll1, roll2 = np.where(side1, u, r), np.where(side1, r, u)
+        return flank_deviation_m(p, design.pinion, roll1, face1) + flank_deviation_m(g, design.gear, roll2, face2)
+
+    def total(u):
+        return base.gap_m + 0.5 * k * (u - u0) ** 2 + deviation(u)
+
+    kinks = [lo, hi]
+    for member, mod, own in ((p, design.pinion, side1), (g, design.gear, ~side1)):
+        if mod.tip_relief is not None and mod.tip_relief.amount_um > 0:
+            start = relief_start_roll_m(member, mod)
+            via_other = u0 + (start - r0) / np.where(np.abs(j) > 1e-12, j, np.inf)
+            kinks.append(np.where(own, start, via_other))
+    kinks = np.sort(np.clip(np.stack(np.broadcast_arrays(*kinks)), lo, hi), axis=0)
+    candidates = list(kinks)
+    h = 1e-7
+    for a, b in zip(kinks[:-1], kinks[1:]):       # the vertex of each quadratic piece
+        mid = 0.5 * (a + b)
+        fm, f0, fp = total(mid - h), total(mid), total(mid + h)
+        curv = (fp - 2 * f0 + fm) / h**2
+        step = np.where(curv > 0, -(fp - fm) / (2 * h) / np.where(curv > 0, curv, 1.0), 0.0)
+        candidates.append(np.clip(mid + step, a, b))
+    candidates = np.stack(candidates)
+    values = total(candidates)
+    best = np.argmin(np.where(np.isfinite(values), values, np.inf), axis=0)
+    u = np.take_along_axis(candidates, best[None], axis=0)[0]
+    gap = np.where(np.isfinite(base.gap_m), np.take_along_axis(values, best[None], axis=0)[0], np.inf)
+    r = r0 + j * (u - u0)
+    roll1, roll2 = np.where(side1, u, r), np.where(side1, r, u)
+    return Separation(base.grid, gap, roll1, roll2, base.corner, e)
 
 
 def projected_misalignment_m(pair: Pair, condition: Condition, face_m):

@@ -94,3 +94,19 @@ def test_crowning_centres_the_pattern_and_vertical_misalignment_moves_it(paper):
     b = pair.gear.face_width_m
     expected = -k * b**2 / (8 * 6e-6)
     assert vertical["centre_offset_m"] == pytest.approx(expected, abs=grid.face_step_m)
+
+
+@pytest.mark.parametrize("design", ["original", "paper_optimum"])
+def test_superposed_separation_matches_the_3d_search(paper, design):
+    """The optimiser's fast path adds the modifications to the unmodified 3D separation with a
+    local second-order model (tca.superposed_separation): it must agree with a fresh 3D search of
+    the modified flanks wherever the gap can be closed by the deflections."""
+    exp, pair = paper
+    grid = tca.mesh_grid(pair, 64, 30)
+    for cond in exp.conditions.values():
+        base = tca.separation(pair, Design(), cond, grid)
+        fast = tca.superposed_separation(base, pair, exp.designs[design])
+        exact = tca.separation(pair, exp.designs[design], cond, grid)
+        near = np.isfinite(exact.gap_m) & (exact.gap_m - exact.ste_m[:, None, None] < 2e-6)
+        assert np.abs(fast.gap_m - exact.gap_m)[near].max() < 0.025e-6
+        assert np.abs(fast.ste_m - exact.ste_m).max() < 1e-9

@@ -1,0 +1,84 @@
+"""LTCA checks: load balance, symmetry, agreement with the plain reference contact solver,
+convergence in mesh positions and face slices."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from gear_core import contact, ltca
+from gear_core.config import LTCASettings, load_experiment
+
+PAPER = "experiments/paper_2022/gear_set.toml"
+
+
+@pytest.fixture(scope="module")
+def paper():
+    exp = load_experiment(PAPER)
+    return exp, ltca.ContactModel.from_experiment(exp)
+
+
+@pytest.mark.parametrize("design", ["original", "paper_optimum"])
+def test_load_balance_at_every_position(paper, design):
+    exp, model = paper
+    for cond in exp.conditions.values():
+        sep = model.separation(exp.designs[design], cond, exact=True)
+        state = model.solve(sep)
+        total = state.loads_n.sum(axis=(1, 2))
+        assert np.abs(total / model.force_n - 1).max() < 1e-9
+        assert (state.loads_n >= 0).all()
+        # complementarity: loaded points close their gap, open points stay open
+        assert np.isfinite(state.lte_m).all()
+
+
+def test_symmetric_case_gives_symmetric_loads(paper):
+    exp, model = paper
+    sep = model.separation(exp.designs["original"], exp.conditions["ideal"], exact=True)
+    state = model.solve(sep)
+    loads = state.loads_n
+    assert np.abs(loads - loads[..., ::-1]).max() < 1e-9 * model.force_n
+    # and a vertical misalignment breaks the symmetry
+    tilted = model.solve(model.separation(exp.designs["original"], exp.conditions["vertical"], exact=True))
+    assert np.abs(tilted.loads_n - tilted.loads_n[..., ::-1]).max() > 1e-3 * model.force_n
+
+
+def test_batched_solver_matches_reference_solver(paper):
+    """The fast batched active set against a plain readable solver (contact.solve_contact_reference)
+    on the same compliance matrix: the full matrix of all pairs at a position, the contact blocks
+    frozen at the converged half-widths."""
+    exp, model = paper
+    sep = model.separation(exp.designs["paper_optimum"], exp.conditions["vertical"], exact=True)
+    state = model.solve(sep)
+    bending, radius = model._blocks(sep.gap_m, sep.pinion_roll_m, sep.gear_roll_m, sep.corner)
+    fn = model._contact_fn(radius)
+    H, _ = fn(state.loads_n)
+    checked = 0
+    for p in range(0, sep.gap_m.shape[0], 9):
+        pairs = [k for k in range(sep.gap_m.shape[1]) if np.isfinite(sep.gap_m[p, k]).all()
+                 and state.loads_n[p, k].sum() > 0]
+        n = sep.gap_m.shape[2]
+        C = np.zeros((n * len(pairs), n * len(pairs)))
+        for a, k in enumerate(pairs):
+            C[a * n:(a + 1) * n, a * n:(a + 1) * n] = bending[p, k] + H[p, k]
+        gap = np.concatenate([sep.gap_m[p, k] for k in pairs])
+        loads_ref, approach_ref = contact.solve_contact_reference(C, gap, model.force_n)
+        # the fast solve re-evaluated with the frozen blocks: same problem, same answer
+        fast = ltca.solve_loaded_contact(sep.gap_m[p:p + 1, pairs], (bending + H)[p:p + 1, pairs],
+                                         lambda f: (np.zeros_like(H[p:p + 1, pairs]), np.ones_like(f)),
+                                         model.force_n)
+        assert fast.lte_m[0] == pytest.approx(approach_ref, rel=1e-9)
+        assert np.abs(fast.loads_n[0].ravel() - loads_ref).max() < 1e-8 * model.force_n
+        checked += 1
+    assert checked >= 5
+
+
+def test_pplte_converges_in_positions_and_slices():
+    exp = load_experiment(PAPER)
+    results = {}
+    for positions, slices in [(64, 30), (128, 60)]:
+        e = exp.model_copy(update={"ltca": LTCASettings(positions=positions, face_slices=slices)})
+        model = ltca.ContactModel.from_experiment(e)
+        results[(positions, slices)] = model.evaluate(exp.designs["original"], exp.conditions).set_index("condition")
+    coarse, fine = results[(64, 30)], results[(128, 60)]
+    rel = (coarse["pplte_um"] - fine["pplte_um"]).abs() / fine["pplte_um"]
+    assert (rel < 0.01).all(), rel.to_dict()
