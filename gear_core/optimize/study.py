@@ -87,12 +87,23 @@ def open_storage(url: str) -> optuna.storages.BaseStorage:
             JournalFileBackend(str(path), lock_obj=JournalFileOpenLock(str(path))))
     try:
         return optuna.storages.RDBStorage(
-            url, engine_kwargs={"pool_pre_ping": True}, heartbeat_interval=30, grace_period=120)
+            rdb_url(url), engine_kwargs={"pool_pre_ping": True}, heartbeat_interval=30, grace_period=120)
     except ImportError as err:
         raise OptimizationError(f"--storage {_redact(url)}: database driver missing ({err})") from None
     except Exception as err:  # noqa: BLE001 - connection errors of many drivers
         raise OptimizationError(f"--storage {_redact(url)}: cannot open ({type(err).__name__}: "
                                 f"{str(err).splitlines()[0] if str(err) else ''})") from None
+
+
+def rdb_url(url: str) -> str:
+    """SQLAlchemy URL with an importable driver: SQLAlchemy 2.1 maps a bare ``postgresql://`` to
+    psycopg 3; use psycopg2 (what dagster-postgres installs) when psycopg 3 is not there."""
+    if url.startswith(("postgresql://", "postgres://")):
+        import importlib.util
+
+        if importlib.util.find_spec("psycopg") is None and importlib.util.find_spec("psycopg2") is not None:
+            return "postgresql+psycopg2://" + url.split("://", 1)[1]
+    return url
 
 
 def _redact(url: str) -> str:
