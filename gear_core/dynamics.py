@@ -325,19 +325,63 @@ class _Batch:
             return y, u, ys, us
         return y, u
 
-    def node_values(self, b, ys, us, s, n):
-        """Scaled acceleration m y'' / F, mesh force K f / F and mesh deflection x = Y - E at the
-        nodes of a recorded trajectory of system b (one or more cycles, last node excluded)."""
-        kc, ec, edc = self.case_grid(n)
-        c = self.ci[b]
+    def node_values(self, b, ys, us, s, n, min_samples=1024):
+        """Scaled acceleration m y'' / F, mesh force K f / F and mesh deflection x = Y - E of a
+        recorded trajectory of system b (one or more cycles, last node excluded).
+
+        Between the integration nodes the state is rebuilt by quintic Hermite interpolation from
+        (Y, Y', Y'') at the nodes (Y'' from the equation of motion), then y'' is evaluated from
+        the equation of motion at >= ``min_samples`` points per cycle: the RMS and harmonics are
+        then not limited by the coarse time grid at high speed. Returns (acc, fmesh, x, R) with
+        R samples per step.
+        """
+        c = self.cases[self.ci[b]]
+        bl = self.bl[b]
         m = ys.size
-        idx = np.arange(m) % n
-        kn = kc[c, 2 * idx]
-        en = ec[c, 2 * idx]
-        x = ys - en
-        fmesh = kn * _contact(x, self.bl[b])
-        acc = 1.0 - 2.0 * self.zeta * s * (us - self.ad * edc[c, idx]) - fmesh
-        return acc, fmesh, x
+        tau_n = (np.arange(m) % n) / n
+
+        def exc(tau):
+            if self.excitation == "fourier":
+                kk = _fourier_eval(fourier_coefficients(c.phase, c.kappa, self.harmonics), tau)
+                ee = _fourier_eval(fourier_coefficients(c.phase, c.ste, self.harmonics), tau)
+            else:
+                kk = _periodic_interp(c.phase, c.kappa, tau)
+                ee = _periodic_interp(c.phase, c.ste, tau)
+            return kk, ee
+
+        kc, ec, edc = self.case_grid(n)
+        ed_n = edc[self.ci[b], np.arange(m) % n]
+
+        def accel(y, u, kk, ee, ed):
+            fm_ = kk * _contact(y - ee, bl)
+            return 1.0 - 2.0 * self.zeta * s * (u - self.ad * ed) - fm_, fm_, y - ee
+
+        kn, en = exc(tau_n)
+        a_n, f_n, x_n = accel(ys, us, kn, en, ed_n)
+        R = max(1, int(math.ceil(min_samples / n)))
+        if R == 1:
+            return a_n, f_n, x_n, 1
+        h = 1.0 / n
+        # node values of the next node (periodic wrap: the orbit closes)
+        y1, u1, a1 = np.roll(ys, -1), np.roll(us, -1), np.roll(a_n, -1)
+        A0, A1 = a_n / (s * s), a1 / (s * s)          # Y'' in tau
+        t = np.arange(R) / R
+        t2, t3, t4, t5 = t**2, t**3, t**4, t**5
+        H = [1 - 10 * t3 + 15 * t4 - 6 * t5, t - 6 * t3 + 8 * t4 - 3 * t5,
+             0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5, 0.5 * t3 - t4 + 0.5 * t5,
+             -4 * t3 + 7 * t4 - 3 * t5, 10 * t3 - 15 * t4 + 6 * t5]
+        dH = [-30 * t2 + 60 * t3 - 30 * t4, 1 - 18 * t2 + 32 * t3 - 15 * t4,
+              t - 4.5 * t2 + 6 * t3 - 2.5 * t4, 1.5 * t2 - 4 * t3 + 2.5 * t4,
+              -12 * t2 + 28 * t3 - 15 * t4, 30 * t2 - 60 * t3 + 30 * t4]
+        o = np.outer
+        y = (o(ys, H[0]) + h * o(us, H[1]) + h * h * (o(A0, H[2]) + o(A1, H[3]))
+             + h * o(u1, H[4]) + o(y1, H[5]))
+        u = ((o(ys, dH[0]) + o(y1, dH[5])) / h + o(us, dH[1]) + o(u1, dH[4])
+             + h * (o(A0, dH[2]) + o(A1, dH[3])))
+        tau = (tau_n[:, None] + t[None, :] * h).ravel()
+        kk, ee = exc(tau)
+        acc, fmesh, x = accel(y.ravel(), u.ravel(), kk, ee, np.repeat(ed_n, R))
+        return acc, fmesh, x, R
 
 
 @dataclass
@@ -526,9 +570,9 @@ def _orbit_stats(batch: _Batch, orb: _Orbit, s, case_objs, fm_hz, max_frequency_
     for b in range(orb.y0.size):
         c = case_objs[b]
         n, ys, us = orb.traj[b]
-        m = ys.size
-        nc = m // n
-        acc_sc, fmesh, x = batch.node_values(b, ys, us, s[b], n)
+        nc = ys.size // n
+        acc_sc, fmesh, x, R = batch.node_values(b, ys, us, s[b], n)
+        m = acc_sc.size
         yb = ys * c.delta_m
         ab = acc_sc * (c.delta_m * c.omega_n**2)       # y'' = (F / m_eq) * scaled
         a_ac = ab - ab.mean()
@@ -554,9 +598,10 @@ def _orbit_stats(batch: _Batch, orb: _Orbit, s, case_objs, fm_hz, max_frequency_
         kk = np.arange(1, max(kmax, 1) + 1)
         harm.append((kk / nc, 2.0 * np.abs(spec[kk]), np.angle(spec[kk])))
         if history[b]:
-            t = np.arange(m) / (fm_hz[b] * n)
-            eb = _periodic_interp(c.phase, c.ste, (np.arange(m) % n) / n) * c.delta_m
-            hist.append((b, t, yb, ab, fmesh * (c.delta_m * c.k_mean), eb))
+            mn = ys.size
+            t = np.arange(mn) / (fm_hz[b] * n)
+            eb = _periodic_interp(c.phase, c.ste, (np.arange(mn) % n) / n) * c.delta_m
+            hist.append((b, t, yb, ab[::R], fmesh[::R] * (c.delta_m * c.k_mean), eb))
     return out, harm, hist
 
 
