@@ -102,8 +102,7 @@ def _edges_shared_twice(vectors):
     _, idx = np.unique(pts, axis=0, return_inverse=True)
     tri = idx.reshape(-1, 3)
     edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    directed = {tuple(e) for e in edges}
-    assert len(directed) == len(edges), "a directed edge appears twice: inconsistent orientation"
+    assert len(np.unique(edges, axis=0)) == len(edges), "a directed edge appears twice: inconsistent orientation"
     undirected, counts = np.unique(np.sort(edges, axis=1), axis=0, return_counts=True)
     return np.all(counts == 2), len(undirected)
 
@@ -118,14 +117,15 @@ def test_stl_is_watertight_with_the_right_volume(tmp_path, members, name, mod, b
     from stl import mesh as stl_mesh
 
     m = members[name]
-    path = surfaces.write_stl(tmp_path / f"{name}.stl", m, mod, n_profile=30, n_face=9, bore_diameter_m=bore)
+    n_profile = 30 if name == "pinion" else 12
+    path = surfaces.write_stl(tmp_path / f"{name}.stl", m, mod, n_profile=n_profile, n_face=9, bore_diameter_m=bore)
     msh = stl_mesh.Mesh.from_file(str(path))
     closed, _ = _edges_shared_twice(msh.vectors)
     assert closed
     volume_mm3 = msh.get_mass_properties()[0]
     b_mm = m.face_width_m * 1e3
     # against the transverse outline area (shoelace) and against pi r_eff^2 b with r_eff = r_pitch
-    xy, _ = surfaces.transverse_outlines(m, mod, 30, 9)
+    xy, _ = surfaces.transverse_outlines(m, mod, n_profile, 9)
     area_mm2 = _polygon_area(1e3 * xy[4]) - np.pi * (0.5e3 * bore) ** 2
     assert volume_mm3 == pytest.approx(area_mm2 * b_mm, rel=2e-3)
     r_eff = m.pitch_radius_m * 1e3
