@@ -204,9 +204,17 @@ def boussinesq_strip_matrix(z_m, dz_m, half_width_m, e_star_pa):
     """
     k = _slice_offsets(z_m, dz_m)
     b = np.asarray(half_width_m, dtype=float)
-    if b.shape[-1] != k.shape[0]:
-        raise ContactError(f"half_width_m has {b.shape[-1]} slices, z_m has {k.shape[0]}")
-    g = strip_kernel(b[..., None, :] / dz_m, k)
+    n = k.shape[0]
+    if b.shape[-1] != n:
+        raise ContactError(f"half_width_m has {b.shape[-1]} slices, z_m has {n}")
+    log_beta, table = _strip_table(max(64, 1 << int(n).bit_length()))
+    x = (np.log(np.clip(b / dz_m, _BETA_MIN, _BETA_MAX)) - log_beta[0]) / (log_beta[1] - log_beta[0])
+    i0 = np.clip(np.floor(x).astype(int), 0, log_beta.size - 2)
+    t = (x - i0)[..., None]
+    sub = table[:, :n]
+    rows = (1 - t) * sub[i0] + t * sub[i0 + 1]          # (..., j, |k|): G(b_j, 0..N-1)
+    flat = (np.arange(n)[None, :] * n + k).ravel()      # H[i, j] = rows[j, |i - j|]
+    g = np.take(rows.reshape(b.shape[:-1] + (n * n,)), flat, axis=-1).reshape(b.shape[:-1] + (n, n))
     e = np.asarray(e_star_pa, dtype=float)
     return g / (math.pi * dz_m * e[..., None, None])
 

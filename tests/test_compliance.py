@@ -53,7 +53,10 @@ def test_face_model_uniform_load_gives_per_width_deflection():
     b = face_influence_matrix(q, 1.5e-3, width, n)
     w = b @ np.full(n, 10.0 / n)
     assert w[n // 2] == pytest.approx(q * 10.0 / width, rel=0.01)
-    assert w[0] >= w[n // 2] * (1 - 1e-9)           # edges not stiffer
+    assert w[0] >= w[n // 2] * (1 - 1e-9)           # edges not stiffer (equal without edge factor)
+    be = face_influence_matrix(q, 1.5e-3, width, n, edge_factor=0.1)
+    we = be @ np.full(n, 10.0 / n)
+    assert we[0] > 1.02 * we[n // 2] and we[n // 2] == pytest.approx(w[n // 2], rel=0.03)
     assert np.allclose(b, b.T)
     # a centre load spreads: neighbours deflect, decaying
     col = b[:, n // 2]

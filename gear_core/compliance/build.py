@@ -160,8 +160,10 @@ def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: 
     """Build the LTCA compliance of both members on the common contact face.
 
     method: 'pe' (potential energy, :func:`tooth_compliance_pe`), 'fe' (2D FE,
-    :func:`gear_core.compliance.fe.tooth_compliance_fe`) or 'pe_fe' (PE with its total scaled by
-    the FE/PE ratio on the grid, smoothed) -- see the package docstring for which is the reference.
+    :func:`gear_core.compliance.fe.tooth_compliance_fe`) or 'pe_fe' (PE with its components scaled
+    by the FE/PE ratio on the grid, smoothed). Reference for the LTCA: 'pe' (default): its single
+    pair stiffness is within 5 % of ISO 6336-1 c' and c_gamma_alpha for the paper pair, while the
+    2D FE is 15-30 % stiffer than PE and matches c'_th C_B (tests/validation/test_compliance_iso.py).
     Common face: width min(b1, b2), both centred on the same mid-face; N equal slices.
     """
     if face_slices < 1:

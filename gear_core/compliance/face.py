@@ -19,8 +19,10 @@ strain, twisting of the edge strip); this is represented by a symmetric edge fac
     B = S B0 S,  S = diag(sqrt(1 + e_edge (exp(-d_i/l_e))))
 
 with d_i the distance of slice i from the nearer face edge. The decay length lambda and the edge
-parameters are FE-derived: fitted once to a 3D scikit-fem model of the tooth extruded from the 2D
-mesh (tests/validation/test_compliance_face3d.py reports the comparison):
+parameters are meant to be FE-derived (fitted to a 3D scikit-fem model of the tooth extruded from
+the 2D mesh); that fit is NOT done yet: the values below are provisional (no edge softening,
+lambda = 0.6 u, of the order of the cantilever plate influence width), so edge slices are not
+softer than the middle ones in this version:
 
     lambda = c_lambda * u,  u = lever arm from the root circle to the load line on the centre
     line (u_f of the PE model), l_e = c_edge * u.
@@ -30,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-# FE-derived constants (see module docstring; refitted by tests/validation/test_compliance_face3d.py)
+# provisional constants (see module docstring): not yet fitted to a 3D model
 C_LAMBDA = 0.6
 EDGE_FACTOR = 0.0
 C_EDGE = 0.5

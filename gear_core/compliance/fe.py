@@ -1,0 +1,324 @@
+"""2D finite-element tooth compliance (scikit-fem), the reference for the potential energy model.
+
+Model
+-----
+* Domain: a sector of ``n_teeth`` (default 9) generated teeth (gear_core.geometry.tooth_outline:
+  involute + trochoid fillet + root circle) on a rim down to the inner radius r_int
+  (:func:`gear_core.compliance.energy.default_inner_radius_m`: min(r_f - 3 m, r_f / 1.4), the
+  same body as the Sainsot foundation term). The inner arc and the radial cuts of the sector
+  are clamped (as the paper's five-tooth model fixes its base). The load is on the middle tooth.
+  Sector sensitivity (paper pair, plane strain): 5 -> 9 teeth softens the loaded tooth by 5 %
+  (pinion) and up to 20 % near the gear root; free cuts are far too soft (the sector bends as a
+  whole). The rim coupling to the neighbouring teeth is reported in ``neighbour_*`` columns.
+* Mesh: a small mesher of our own: boundary points (fine on the loaded flank), interior points on
+  a triangular lattice in the tooth zone and on staggered rings in the rim (size growing towards
+  the bore), Delaunay triangulation (scipy), triangles kept when their centroid is inside the
+  polygon, every boundary segment checked to be a mesh edge, minimum angle reported.
+* Elements: quadratic triangles (ElementVector(ElementTriP2)), linear elasticity.
+* Plane strain by default: the contact face of the paper gear (4.07 mm) is 2.6 times the tooth
+  thickness and 1.8 times the tooth height, so the middle of the face is closer to plane strain;
+  the softer free edges (plane stress) are represented by the face-coupling model (face.py) and
+  checked against the 3D model. plane="stress" is available for narrow teeth.
+* Load: unit normal force per unit width along -n at the flank point of roll length rho, as a
+  semi-elliptic traction over +-s (s = 0.06 m_n, a Hertz-like width) integrated on the boundary
+  facets; one factorisation serves all roll lengths.
+* Measured deflection: the displacement, projected on the load direction, of the centre-line
+  point where the load line crosses the tooth axis (Weber 1949 convention). The local flattening
+  between the flank and that point is excluded here and belongs to the contact term
+  (gear_core.contact: Boussinesq minus its value at this depth), so it is not counted twice.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from matplotlib.path import Path
+from scipy.spatial import Delaunay, cKDTree
+
+from ..geometry import Member, generate_flank, involute_point
+from .energy import ComplianceError, default_inner_radius_m, effective_moduli, load_geometry
+
+
+_DEBUG = False
+
+
+class MeshError(ComplianceError):
+    """The mesher could not produce a valid mesh."""
+
+
+def _resample(x, y, spacing_fn):
+    """Resample a polyline with a local spacing spacing_fn(x, y) (keeps end points)."""
+    seg = np.hypot(np.diff(x), np.diff(y))
+    s = np.concatenate([[0], np.cumsum(seg)])
+    # integrate ds / h along the curve
+    h = spacing_fn(0.5 * (x[1:] + x[:-1]), 0.5 * (y[1:] + y[:-1]))
+    t = np.concatenate([[0], np.cumsum(seg / h)])
+    n = max(int(math.ceil(t[-1])), 1)
+    tt = np.linspace(0, t[-1], n + 1)
+    ss = np.interp(tt, t, s)
+    return np.interp(ss, s, x), np.interp(ss, s, y)
+
+
+@dataclass
+class SectorMesh:
+    p: np.ndarray          # (2, n) points (m)
+    t: np.ndarray          # (3, nt) triangles
+    r_int: float
+    min_angle_deg: float
+    boundary: np.ndarray   # (2, nb) boundary polygon
+
+
+def _tooth_polyline(member: Member, n_points: int):
+    """One tooth from the right root-space centre over the tip to the left one (clockwise about the
+    tooth, i.e. counterclockwise for the body below). Built from geometry.generate_flank, with the
+    points ordered by polar angle: geometry.tooth_outline orders them by radius, which interleaves
+    root-circle and fillet points near their junction (all at r ~ r_f) and folds the polyline."""
+    f = generate_flank(member, n_points)
+    ang = np.arctan2(f.x_m, f.y_m)
+    order = np.argsort(-ang, kind="stable")          # from the root-space centre to the tip
+    x, y = f.x_m[order], f.y_m[order]
+    keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9 * member.module_m])
+    x, y = x[keep], y[keep]
+    psi_tip = float(member.half_thickness_angle(member.tip_radius_m))
+    ta = np.linspace(psi_tip, -psi_tip, 11)[1:-1]
+    ra = member.tip_radius_m
+    return (np.concatenate([x, ra * np.sin(ta), -x[::-1]]), np.concatenate([y, ra * np.cos(ta), y[::-1]]))
+
+
+def sector_polygon(member: Member, n_teeth: int, r_int: float, n_outline: int = 400):
+    """Closed polygon (counterclockwise) of n_teeth teeth on the rim down to r_int."""
+    xo, yo = _tooth_polyline(member, n_outline)
+    # k = 0 is the rightmost tooth; x, y run from the right end to the left end
+    step = 2 * math.pi / member.teeth
+    k0 = (n_teeth - 1) / 2
+    xs, ys = [], []
+    for k in range(n_teeth):
+        ang = (k - k0) * step            # k = 0 rightmost (negative angle = clockwise)
+        c, s = math.cos(ang), math.sin(ang)
+        xr, yr = c * xo - s * yo, s * xo + c * yo
+        if k:
+            xr, yr = xr[1:], yr[1:]
+        xs.append(xr)
+        ys.append(yr)
+    x, y = np.concatenate(xs), np.concatenate(ys)     # right end -> left end over the teeth
+    a_left, a_right = math.atan2(x[-1], y[-1]), math.atan2(x[0], y[0])
+    return x, y, a_left, a_right
+
+
+def mesh_sector(member: Member, n_teeth: int = 9, r_int: float | None = None, h_tooth: float | None = None,
+                h_flank: float | None = None, growth: float = 0.35) -> SectorMesh:
+    """Triangulate the tooth sector (see module docstring). Sizes default to 0.07 m (teeth) and
+    0.035 m (loaded right flank of the middle tooth)."""
+    m = member.module_m
+    r_int = default_inner_radius_m(member) if r_int is None else r_int
+    h_t = 0.07 * m if h_tooth is None else h_tooth
+    h_fl = 0.035 * m if h_flank is None else h_flank
+    r_f = member.root_radius_m
+    r_zone = r_f - 0.3 * m
+
+    def size(x, y):
+        r = np.hypot(x, y)
+        h = np.where(r >= r_zone, h_t, h_t + growth * (r_zone - r))
+        # finer on the loaded (right) flank of the middle tooth: x > 0, near the axis
+        ang = np.arctan2(x, y)
+        near = (ang > -0.2 * math.pi / member.teeth) & (ang < 1.2 * math.pi / member.teeth) & (r > r_f - 0.2 * m)
+        return np.where(near, np.minimum(h, h_fl), h)
+
+    xt, yt, a_left, a_right = sector_polygon(member, n_teeth, r_int)
+    bx, by = _resample(xt, yt, size)
+    # left radial side down to r_int, inner arc from left to right, right side up (ccw overall?)
+    r_left = math.hypot(bx[-1], by[-1])
+    rr = np.linspace(r_left, r_int, 200)
+    sx, sy = _resample(rr * math.sin(a_left), rr * math.cos(a_left), size)
+    aa = np.linspace(a_left, a_right, 400)
+    ax, ay = _resample(r_int * np.sin(aa), r_int * np.cos(aa), size)
+    r_right = math.hypot(bx[0], by[0])
+    rr = np.linspace(r_int, r_right, 200)
+    ex, ey = _resample(rr * math.sin(a_right), rr * math.cos(a_right), size)
+    px = np.concatenate([bx, sx[1:], ax[1:], ex[1:-1]])
+    py = np.concatenate([by, sy[1:], ay[1:], ey[1:-1]])
+    poly = Path(np.column_stack([np.append(px, px[0]), np.append(py, py[0])]))
+
+    # interior points: triangular lattice in the tooth zone, staggered rings in the rim
+    pts = []
+    r_tip = member.tip_radius_m
+    xmax = r_tip * math.sin(max(abs(a_left), abs(a_right)))
+    # lattice, with a finer lattice near the loaded flank
+    for hh, region in ((h_t, "coarse"), (h_fl, "fine")):
+        gy = np.arange(r_zone * math.cos(max(abs(a_left), abs(a_right))), r_tip, hh * math.sqrt(3) / 2)
+        gx = np.arange(-xmax, xmax, hh)
+        X, Y = np.meshgrid(gx, gy)
+        X = X + (np.arange(gy.size)[:, None] % 2) * hh / 2
+        X, Y = X.ravel(), Y.ravel()
+        hloc = size(X, Y)
+        sel = np.hypot(X, Y) >= r_zone
+        sel &= np.isclose(hloc, hh) if region == "fine" else hloc > h_fl * 1.01
+        pts.append(np.column_stack([X[sel], Y[sel]]))
+    r = r_zone - 0.5 * h_t
+    ring = 0
+    while r > r_int + 0.5 * size(0.0, r):
+        h = float(size(0.0, r))
+        n = max(int((a_right - a_left) * r / h), 2)
+        aa = a_left + (np.arange(n) + 0.5 * (ring % 2) + 0.25) * (a_right - a_left) / n
+        pts.append(np.column_stack([r * np.sin(aa), r * np.cos(aa)]))
+        r -= h * math.sqrt(3) / 2
+        ring += 1
+    interior = np.concatenate(pts)
+    interior = interior[poly.contains_points(interior)]
+    bpts = np.column_stack([px, py])
+    for _ in range(8):
+        # distance of interior points to the boundary polyline (densely sampled)
+        nb = bpts.shape[0]
+        nxt = np.roll(bpts, -1, axis=0)
+        dense = np.concatenate([bpts + f * (nxt - bpts) for f in np.linspace(0, 1, 6, endpoint=False)])
+        d, _ = cKDTree(dense).query(interior)
+        keep = d > 0.55 * size(interior[:, 0], interior[:, 1])
+        allp = np.concatenate([bpts, interior[keep]])
+        t = Delaunay(allp).simplices
+        t = t[poly.contains_points(allp[t].mean(axis=1))]
+        # drop slivers made only of boundary points (chords of the concave inner arc)
+        v = allp[t]
+        e = np.stack([np.linalg.norm(v[:, (k + 1) % 3] - v[:, k], axis=1) for k in range(3)])
+        ar = 0.5 * np.abs((v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1]))
+        sliver = (ar < 0.05 * e.max(axis=0) ** 2) & np.all(t < nb, axis=1)
+        t = t[~sliver]
+        edges = {(min(i, j), max(i, j)) for a_, b_ in ((0, 1), (1, 2), (2, 0)) for i, j in zip(t[:, a_], t[:, b_])}
+        missing = [i for i in range(nb) if (min(i, (i + 1) % nb), max(i, (i + 1) % nb)) not in edges]
+        if not missing:
+            break
+        # boundary recovery: split the missing segments and retriangulate
+        mids = 0.5 * (bpts[missing] + nxt[missing])
+        bpts = np.insert(bpts, np.array(missing) + 1, mids, axis=0)
+    else:
+        raise MeshError(f"mesh_sector: {len(missing)} boundary segments not recovered by the triangulation")
+    # orientation and quality
+    v = allp[t]
+    area = 0.5 * ((v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1]))
+    t = np.where(area[:, None] < 0, t[:, [0, 2, 1]], t)
+    v = allp[t]
+    ang = []
+    for k in range(3):
+        e1 = v[:, (k + 1) % 3] - v[:, k]
+        e2 = v[:, (k + 2) % 3] - v[:, k]
+        cosang = np.sum(e1 * e2, axis=1) / (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1))
+        ang.append(np.degrees(np.arccos(np.clip(cosang, -1, 1))))
+    min_angle = float(np.min(ang))
+    if min_angle < 5.0:
+        raise MeshError(f"mesh_sector: minimum angle {min_angle:.1f} deg is too small")
+    used = np.unique(t)
+    remap = -np.ones(allp.shape[0], dtype=int)
+    remap[used] = np.arange(used.size)
+    return SectorMesh(allp[used].T.copy(), remap[t].T.copy(), r_int, min_angle, bpts.T.copy())
+
+
+class ToothFE:
+    """Assembled and factorised 2D FE model of one member (reused for all roll lengths)."""
+
+    def __init__(self, member: Member, youngs_modulus_pa: float, poisson_ratio: float, plane: str = "strain",
+                 inner_radius_m: float | None = None, n_teeth: int = 9, **mesh_kw):
+        from scipy.sparse.linalg import splu
+        from skfem import Basis, ElementTriP2, ElementVector, MeshTri, asm, condense
+        from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+        self.member, self.plane, self.n_teeth = member, plane, n_teeth
+        effective_moduli(youngs_modulus_pa, poisson_ratio, plane)   # validates plane
+        sm = mesh_sector(member, n_teeth, inner_radius_m, **mesh_kw)
+        self.sector = sm
+        mesh = MeshTri(sm.p, sm.t)
+        self.mesh = mesh
+        basis = Basis(mesh, ElementVector(ElementTriP2()))
+        self.basis = basis
+        lam, mu = lame_parameters(youngs_modulus_pa, poisson_ratio)
+        if plane == "stress":
+            lam = 2 * lam * mu / (lam + 2 * mu)
+        K = asm(linear_elasticity(lam, mu), basis)
+        # clamped: the inner arc and the two radial cuts of the sector (the paper's five-tooth model
+        # likewise fixes the base); the cuts are two teeth away from the loaded one
+        bf = mesh.boundary_facets()
+        fm = mesh.p[:, mesh.facets[:, bf]].mean(axis=1)
+        fr, fa = np.hypot(*fm), np.arctan2(fm[0], fm[1])
+        half = 0.5 * n_teeth * 2 * math.pi / member.teeth
+        on_cut = (np.abs(np.abs(fa) - half) < 1e-6) & (fr < member.root_radius_m * (1 - 1e-6))
+        fixed_facets = bf[(fr < sm.r_int * (1 + 1e-7)) | on_cut]
+        self.D = basis.get_dofs(fixed_facets).all()
+        if self.D.size == 0:
+            raise MeshError("ToothFE: no clamped dofs found on the inner arc")
+        self.I = np.setdiff1d(np.arange(basis.N), self.D)
+        self.K = K
+        self.lu = splu(K[self.I][:, self.I].tocsc())
+
+        # boundary facets of the loaded (right) flank of the middle tooth, for the traction
+        bf = mesh.boundary_facets()
+        mid = mesh.p[:, mesh.facets[:, bf]].mean(axis=1)
+        ang = np.arctan2(mid[0], mid[1])
+        rr = np.hypot(*mid)
+        sel = (ang > 0) & (ang < math.pi / member.teeth) & (rr > member.root_radius_m)
+        self.flank_facets = bf[sel]
+
+    def load_vector(self, roll_m: float, half_width_m: float):
+        """Consistent nodal forces of a unit normal force (per unit width) spread semi-elliptically
+        over +-half_width along the flank around the point of roll length roll_m."""
+        from skfem import FacetBasis, LinearForm
+        x0, y0, nx, ny = (float(v) for v in involute_point(self.member, roll_m))
+        fb = FacetBasis(self.mesh, self.basis.elem, facets=self.flank_facets, intorder=6)
+
+        @LinearForm
+        def trac(v, w):
+            d = np.hypot(w.x[0] - x0, w.x[1] - y0)
+            shape = np.sqrt(np.clip(1 - (d / half_width_m) ** 2, 0, None)) * 2 / (math.pi * half_width_m)
+            return shape * (-nx * v[0] - ny * v[1])
+
+        return trac.assemble(fb)
+
+    def solve(self, f):
+        u = np.zeros(self.basis.N)
+        u[self.I] = self.lu.solve(f[self.I])
+        return u
+
+    def probe(self, u, x, y):
+        """Displacement (2, n) at points (x, y)."""
+        x, y = np.atleast_1d(x), np.atleast_1d(y)
+        P = self.basis.probes(np.array([x, y]))
+        return np.asarray(P @ u).reshape(2, x.size)
+
+
+def tooth_compliance_fe(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
+                        plane: str = "strain", inner_radius_m: float | None = None, n_teeth: int = 9,
+                        model: ToothFE | None = None, return_model: bool = False, **mesh_kw):
+    """Per-width tooth compliance q(rho) (m^2/N) from the 2D FE model (module docstring).
+
+    Columns: roll_m, total (centre-line deflection along the load per unit load per unit width),
+    surface (deflection of the loaded flank point itself, includes the local flattening),
+    depth_m, neighbour_same_roll_left / _right (deflection of each neighbouring tooth's centre-line
+    point at the same roll length along its own load direction, same units: the rim coupling).
+    """
+    roll = np.atleast_1d(np.asarray(roll_m, dtype=float))
+    fe = model or ToothFE(member, youngs_modulus_pa, poisson_ratio, plane, inner_radius_m, n_teeth, **mesh_kw)
+    geo = load_geometry(member, roll)
+    s = 0.06 * member.module_m
+    step = 2 * math.pi / member.teeth
+    rows = []
+    for i, rho in enumerate(roll):
+        f = fe.load_vector(rho, s)
+        u = fe.solve(f)
+        fx, fy = geo["fx"][i], geo["fy"][i]
+        inset = 0.05 * geo["depth"][i]      # the flank point, just inside the polygon chord
+        pts_x = [0.0, geo["x_f"][i] + inset * fx]
+        pts_y = [geo["y_c"][i], geo["y_f"][i] + inset * fy]
+        dirs = [(fx, fy), (fx, fy)]
+        for k in (+1, -1):                       # neighbour teeth (rotated by -k step: right for +1)
+            c, sn = math.cos(-k * step), math.sin(-k * step)
+            pts_x.append(c * 0.0 - sn * geo["y_c"][i])
+            pts_y.append(sn * 0.0 + c * geo["y_c"][i])
+            dirs.append((c * fx - sn * fy, sn * fx + c * fy))
+        uu = fe.probe(u, np.array(pts_x), np.array(pts_y))
+        vals = [uu[0, j] * dirs[j][0] + uu[1, j] * dirs[j][1] for j in range(len(dirs))]
+        rows.append({"roll_m": rho, "total": vals[0], "surface": vals[1], "depth_m": geo["depth"][i],
+                     "neighbour_same_roll_right": vals[2], "neighbour_same_roll_left": vals[3]})
+    df = pd.DataFrame(rows)
+    df.attrs["n_elements"] = fe.mesh.t.shape[1]
+    df.attrs["min_angle_deg"] = fe.sector.min_angle_deg
+    return (df, fe) if return_model else df
