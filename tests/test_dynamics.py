@@ -1,0 +1,75 @@
+"""Unit tests of gear_core.dynamics (mass, excitation, sweep table, errors, CLI)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gear_core import dynamics as D
+
+
+def test_disc_inertia_and_equivalent_mass():
+    j = D.blank_inertia_kgm2(0.02, 0.012, 7850.0)
+    assert j == pytest.approx(7850 * math.pi * 0.012 * 0.01**4 / 2)
+    assert D.blank_inertia_kgm2(0.02, 0.012, 7850.0, 0.01) < j
+    with pytest.raises(D.DynamicsError):
+        D.blank_inertia_kgm2(0.02, 0.01, 7850.0, 0.03)
+    m = D.equivalent_mass_kg(1.0, 1e12, 0.01, 0.03)          # rigid gear: m = J1 / r_b1^2
+    assert m == pytest.approx(1.0 / 0.01**2, rel=1e-6)
+    assert D.natural_frequency_hz([1e7, 3e7], 0.01) == pytest.approx(math.sqrt(2e9) / (2 * math.pi))
+
+
+def test_fourier_coefficients_of_piecewise_linear_interpolant_are_exact():
+    ph, k, _ = D.synthetic_mesh(32)
+    ck = D.fourier_coefficients(ph, k, 3)
+    tau = np.linspace(0, 1, 200001)[:-1]
+    g = D._periodic_interp(ph, k, tau)
+    for kk in range(4):
+        assert ck[kk] == pytest.approx(np.mean(g * np.exp(-2j * np.pi * kk * tau)), abs=1e-3 * k.mean())
+    assert D.fourier_fit_error(ph, k, 400) < D.fourier_fit_error(ph, k, 10)
+
+
+def test_bad_samples_are_named():
+    ph, k, e = D.synthetic_mesh(16)
+    with pytest.raises(D.DynamicsError, match="uniform"):
+        D.simulate_sweep(ph ** 2, k, e, pinion_teeth=20, m_eq_kg=0.01, force_n=30, damping_ratio=0.05, speeds_rpm=[1000])
+    k2 = k.copy()
+    k2[3] = -1
+    with pytest.raises(D.DynamicsError, match="stiffness"):
+        D.simulate_sweep(ph, k2, e, pinion_teeth=20, m_eq_kg=0.01, force_n=30, damping_ratio=0.05, speeds_rpm=[1000])
+
+
+def test_quasi_static_dte_is_the_loaded_te_and_table_columns():
+    ph, k, e = D.synthetic_mesh(64, 2.0e7, 3.0e7, ste_amplitude_m=0.3e-6)
+    F = 35.0
+    r, harm, hist = D.simulate_sweeps({("a", "ideal"): (ph, k, e)}, pinion_teeth=20, m_eq_kg=1e-5,
+                                      force_n=F, damping_ratio=0.05, speeds_rpm=[60.0],
+                                      directions=("up",), return_all=True, history_speeds_rpm=[60.0])
+    lte = e + F / k
+    assert r.dte_pp_um.iloc[0] == pytest.approx(np.ptp(lte) * 1e6, rel=0.02)
+    assert r.dte_mean_um.iloc[0] == pytest.approx(lte.mean() * 1e6, rel=0.02)
+    assert not r.contact_loss.iloc[0] and r.converged.iloc[0]
+    for col in ("rms_acceleration_mps2", "dte_rms_um", "dte_pp_um", "dynamic_factor", "contact_loss",
+                "direction", "natural_frequency_hz", "period_cycles"):
+        assert col in r.columns
+    assert set(harm.columns) >= {"design", "condition", "speed_rpm", "order", "frequency_hz", "amplitude_mps2", "phase_rad"}
+    assert len(hist) > 0
+
+
+def test_nonlinear_equals_linear_without_contact_loss_and_summary():
+    ph, k, e = D.synthetic_mesh(64, 2.0e7, 3.0e7, ste_amplitude_m=0.1e-6)
+    kw = dict(pinion_teeth=20, m_eq_kg=0.0124, force_n=35.0, damping_ratio=0.05, speeds_rpm=[1500.0, 3000.0])
+    nl = D.simulate_sweep(ph, k, e, design="original", **kw)
+    li = D.simulate_sweep(ph, k, e, design="original", contact_loss=False, **kw)
+    assert not nl.contact_loss.any()
+    np.testing.assert_allclose(nl.rms_acceleration_mps2, li.rms_acceleration_mps2, rtol=1e-9)
+    s = D.sweep_summary(nl)
+    assert s.improvement_percent.iloc[0] == 0.0 and s.peak_speed_rpm.iloc[0] in (1500.0, 3000.0)
+
+
+def test_cli_unknown_design_exits_2(capsys):
+    from gear_core.cli import main
+
+    rc = main(["dynamics", "experiments/paper_2022/gear_set.toml", "--design", "nope"])
+    assert rc == 2
+    assert "nope" in capsys.readouterr().err
