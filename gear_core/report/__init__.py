@@ -1,0 +1,157 @@
+"""The report: tables side by side with the paper, figures, and the HTML page.
+
+    from gear_core import report
+    cmp = report.paper_comparison(ltca=..., designs=..., dynamic_summary=..., rig_rms=...)
+    path = report.write_report(out_dir, tables={"paper_comparison": cmp, ...},
+                               figures={"transmission_error": "te.png", ...}, experiment=exp)
+    report.build_from_store(out_dir, exp)      # from the latest artefacts in the store
+    report.latest_report()                     # path of the newest stored report.html
+
+Command line: ``python -m gear_core.report --latest`` prints the path of the latest report in
+the store (``--store DIR``, default env ``GEARCORE_STORE`` or ``data/store``);
+``python -m gear_core.report --build OUT [--experiment FILE]`` writes one from the store.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+from .html import REPORT_NAME, SECTIONS, figure_section, table_html, write_report
+from .paper import (COMPARISON_COLUMNS, OPTIMUM_DESIGNS, PAPER, design_table, paper_comparison,
+                    paper_table)
+
+__all__ = [
+    "PAPER", "paper_table", "paper_comparison", "design_table", "COMPARISON_COLUMNS", "OPTIMUM_DESIGNS",
+    "write_report", "table_html", "SECTIONS", "REPORT_NAME", "figure_section",
+    "FIGURE_ASSETS", "TABLE_ASSETS", "stored_figures", "rig_figures", "report_tables",
+    "build_from_store", "latest_report", "ReportError",
+]
+
+ASSET = "report"
+#: assets whose stored PNGs (beside their Parquet) go into the report
+FIGURE_ASSETS = ("tooth_geometry", "tca_ste", "ltca_lte", "ltca", "objective_grid", "optimization_study",
+                 "pareto_front", "dynamic_summary", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation")
+#: summary tables the report reads (small)
+TABLE_ASSETS = ("ltca", "optimum_design", "dynamic_summary", "rig_rms", "test_vs_simulation", "pareto_front")
+
+
+class ReportError(ValueError):
+    """The report cannot be found or built (names the store and what is missing)."""
+
+
+_HASHED = re.compile(r"^(?P<stem>.+)\.[0-9a-f]{8}$")
+
+
+def stored_figures(asset: str, version: str, *, store_root=None) -> dict[str, Path]:
+    """PNG files beside one stored version, key = file stem (for a name stored twice with
+    different bytes, ``<stem>.<hash8>.png``, the newest file wins)."""
+    from gear_core import store
+
+    folder = store.files_dir(asset, version, store_root=store_root)
+    out: dict[str, Path] = {}
+    if not folder.is_dir():
+        return out
+    for p in sorted(folder.glob("*.png"), key=lambda q: q.stat().st_mtime):
+        m = _HASHED.match(p.stem)
+        out[m.group("stem") if m else p.stem] = p
+    return out
+
+
+def rig_figures(out_dir, *, rig_rms: pd.DataFrame | None = None,
+                speed_frequency_map: pd.DataFrame | None = None,
+                test_vs_simulation: pd.DataFrame | None = None, pinion_teeth: int | None = None) -> dict[str, Path]:
+    """Figures of the test-rig tables (paper Figures 15 to 17) drawn with gear_core.rig.figures
+    into ``out_dir``: keys rig_rms, rig_speed_frequency_map_<design>, test_vs_simulation."""
+    from gear_core.rig import figures as RF
+
+    out_dir = Path(out_dir)
+    figs: dict[str, Path] = {}
+    if rig_rms is not None and len(rig_rms):
+        figs["rig_rms"] = RF.plot_rms_over_speed(rig_rms, out_dir / "rig_rms.png")
+    if speed_frequency_map is not None and len(speed_frequency_map):
+        for d in dict.fromkeys(speed_frequency_map["design"]):
+            figs[f"rig_speed_frequency_map_{d}"] = RF.plot_speed_frequency_map(
+                speed_frequency_map, out_dir / f"rig_speed_frequency_map_{d}.png", design=d,
+                pinion_teeth=pinion_teeth)
+    if test_vs_simulation is not None and len(test_vs_simulation):
+        figs["test_vs_simulation"] = RF.plot_test_vs_simulation(test_vs_simulation, out_dir / "test_vs_simulation.png")
+    return figs
+
+
+def report_tables(experiment=None, *, ltca=None, optimum_design=None, dynamic_summary=None, rig_rms=None,
+                  optimization_study=None, pareto_front=None) -> dict[str, pd.DataFrame]:
+    """The report's tables from the summary assets (each optional): designs, ltca,
+    dynamic_summary, rig_peaks, optimisation, pareto_front, paper_comparison."""
+    designs = design_table(experiment, optimum_design)
+    z1 = experiment.pinion.teeth if experiment is not None else None
+    tables: dict[str, pd.DataFrame] = {"designs": designs}
+    if ltca is not None:
+        tables["ltca"] = ltca
+    if dynamic_summary is not None:
+        tables["dynamic_summary"] = dynamic_summary
+    if rig_rms is not None and len(rig_rms):
+        from gear_core.rig.campaign import design_peaks
+
+        tables["rig_peaks"] = design_peaks(rig_rms)
+    if optimum_design is not None and len(optimum_design):
+        tables["optimisation"] = optimum_design
+    if pareto_front is not None and len(pareto_front):
+        tables["pareto_front"] = pareto_front
+    tables["paper_comparison"] = paper_comparison(ltca=ltca, designs=designs, dynamic_summary=dynamic_summary,
+                                                  rig_rms=rig_rms, pinion_teeth=z1)
+    return tables
+
+
+def _try_load(asset, store_root):
+    from gear_core import store
+
+    try:
+        version = store.latest(asset, store_root=store_root)
+        return version, store.load(asset, version, store_root=store_root)
+    except store.StoreError:
+        return None, None
+
+
+def build_from_store(out_dir, experiment=None, *, store_root=None) -> Path:
+    """A report from the latest stored version of every summary asset (whatever is there)."""
+    from gear_core import store
+
+    loaded = {a: _try_load(a, store_root) for a in (*TABLE_ASSETS, "rig_speed_frequency_map")}
+    frames = {a: df for a, (v, df) in loaded.items()}
+    out_dir = Path(out_dir)
+    tables = report_tables(experiment, ltca=frames["ltca"], optimum_design=frames["optimum_design"],
+                           dynamic_summary=frames["dynamic_summary"], rig_rms=frames["rig_rms"],
+                           pareto_front=frames["pareto_front"])
+    figures: dict[str, Path] = {}
+    for asset in FIGURE_ASSETS:
+        try:
+            version = store.latest(asset, store_root=store_root)
+        except store.StoreError:
+            continue
+        figures.update({f"{asset}/{k}": p for k, p in stored_figures(asset, version, store_root=store_root).items()})
+    with tempfile.TemporaryDirectory() as tmp:
+        figures.update(rig_figures(tmp, rig_rms=frames["rig_rms"], speed_frequency_map=frames["rig_speed_frequency_map"],
+                                   test_vs_simulation=frames["test_vs_simulation"],
+                                   pinion_teeth=experiment.pinion.teeth if experiment is not None else None))
+        prov = {a: v for a, (v, _) in loaded.items() if v is not None}
+        return write_report(out_dir, tables, figures, experiment, provenance=prov)
+
+
+def latest_report(*, store_root=None) -> Path:
+    """Path of report.html of the latest stored ``report`` version (the newest HTML beside it)."""
+    from gear_core import store
+
+    try:
+        version = store.latest(ASSET, store_root=store_root)
+    except store.StoreError as err:
+        raise ReportError(f"no report in the store {store.root(store_root)}: materialise the `report` asset "
+                          "(make run)") from err
+    folder = store.files_dir(ASSET, version, store_root=store_root)
+    pages = sorted(folder.glob("report*.html"), key=lambda p: p.stat().st_mtime)
+    if not pages:
+        raise ReportError(f"store {store.root(store_root)}: report version {version} has no report.html in {folder}")
+    return pages[-1]

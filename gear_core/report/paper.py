@@ -1,0 +1,255 @@
+"""The reference paper's numbers and the side-by-side comparison with ours.
+
+Reference: "Dynamic Modeling, Optimization and Experiment for a High-Speed Spur Gear Set"
+(MDPI, 2022, CC BY 4.0), the paper case of ``experiments/paper_2022``. Its numbers are a
+reference to compare against, never a target: nothing here feeds back into a computation.
+
+:data:`PAPER` is the ONE table of the paper's numbers, each with its source (table, figure or
+section). :func:`paper_comparison` puts our values beside them:
+
+    difference = ours - paper,    difference_percent = 100 (ours - paper) / paper
+
+and improvements are computed from our own numbers the way the paper does,
+improvement = 100 (1 - value_optimum / value_original).
+
+Where the paper's "optimum design" is compared, two of our designs stand beside it: our
+``paper_optimum`` (the paper's Table 4 design analysed by our models) and ``optimum`` (the
+result of our own optimiser), each when present.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["PAPER", "paper_table", "paper_comparison", "COMPARISON_COLUMNS", "OPTIMUM_DESIGNS",
+           "design_table"]
+
+CONDITIONS = ("ideal", "horizontal", "vertical")
+#: our designs compared with the paper's "optimum design", in this order
+OPTIMUM_DESIGNS = ("paper_optimum", "optimum")
+
+COMPARISON_COLUMNS = ["key", "quantity", "design", "condition", "ours", "paper", "difference",
+                      "difference_percent", "unit", "source", "note"]
+
+
+def _rows():
+    rows = []
+
+    def add(key, quantity, design, condition, value, unit, source, note=""):
+        rows.append(dict(key=key, quantity=quantity, design=design, condition=condition,
+                         paper=float(value), unit=unit, source=source, note=note))
+
+    for c, v in zip(CONDITIONS, (0.721, 0.721, 0.720)):
+        add("pplte_original", "PPLTE", "original", c, v, "um", "Table 3")
+    for member in ("pinion", "gear"):
+        add(f"tip_relief_amount_{member}", f"tip relief amount Ca, {member}", "optimum", "-", 6.0,
+            "um", "Table 4")
+        add(f"tip_relief_length_{member}", f"tip relief length La, {member}", "optimum", "-", 0.83,
+            "mm", "Table 4")
+    add("crowning_gear", "longitudinal crowning, gear", "optimum", "-", 6.0, "um", "Table 4")
+    for c, v in zip(CONDITIONS, (0.191, 0.197, 0.192)):
+        add("pplte_optimum", "PPLTE", "optimum", c, v, "um", "Table 5")
+    for c, v in zip(CONDITIONS, (73.5, 72.7, 73.3)):
+        add("pplte_improvement", "PPLTE improvement", "optimum", c, v, "%", "Table 5")
+    for c, v, src in zip(CONDITIONS, (1029.0, 1076.0, 986.1),
+                         ("section 3.3, Figure 7", "section 3.3, Figure 8", "section 3.3, Figure 9")):
+        add("max_contact_pressure_optimum", "max contact pressure", "optimum", c, v, "MPa", src)
+    for c, v in zip(CONDITIONS, (77.38, 99.54, 96.32)):
+        add("peak_rms_original", "peak RMS acceleration (simulation)", "original", c, v, "m/s^2", "Table 6")
+    for c, v in zip(CONDITIONS, (36.30, 40.49, 39.63)):
+        add("peak_rms_optimum", "peak RMS acceleration (simulation)", "optimum", c, v, "m/s^2", "Table 6")
+    for c, v in zip(CONDITIONS, (53.1, 59.3, 58.9)):
+        add("peak_rms_improvement", "peak RMS improvement (simulation)", "optimum", c, v, "%", "Table 6")
+    for c in CONDITIONS:
+        add("natural_frequency_original", "natural frequency", "original", c, 7500.0, "Hz",
+            "section 4, Figure 12", "paper: 'approximately', one value for all conditions")
+    for c in CONDITIONS:
+        add("natural_frequency_optimum", "natural frequency", "optimum", c, 8167.0, "Hz",
+            "section 4, Figure 12", "paper: 'approximately', one value for all conditions")
+    add("rig_peak_rms_original", "peak RMS acceleration (test)", "original", "rig", 29.35, "m/s^2",
+        "section 5.2, Figure 15", "paper gives no unit for the test RMS")
+    add("rig_peak_rms_optimum", "peak RMS acceleration (test)", "optimum", "rig", 10.53, "m/s^2",
+        "section 5.2, Figure 15", "paper gives no unit for the test RMS")
+    add("rig_peak_reduction", "peak RMS reduction (test)", "optimum", "rig", 64.1, "%",
+        "section 5.2, Figure 15")
+    add("rig_peak_mesh_frequency_original", "mesh frequency at the test peak", "original", "rig",
+        9300.0, "Hz", "section 5.2, Figure 15")
+    add("rig_peak_mesh_frequency_optimum", "mesh frequency at the test peak", "optimum", "rig",
+        9100.0, "Hz", "section 5.2, Figure 15")
+    return rows
+
+
+#: The paper's numbers, one row each: key, quantity, design (the paper's: original / optimum),
+#: condition (ideal / horizontal / vertical, '-' for design data, 'rig' for the test), paper
+#: value, unit, source (table / figure / section of the paper), note.
+PAPER: tuple[dict, ...] = tuple(_rows())
+
+
+def paper_table() -> pd.DataFrame:
+    """:data:`PAPER` as a DataFrame."""
+    return pd.DataFrame(list(PAPER))
+
+
+# --------------------------------------------------------------------------- our values
+
+
+def _value(df: pd.DataFrame | None, design: str, condition: str | None, column: str) -> float:
+    if df is None or len(df) == 0 or column not in df.columns:
+        return math.nan
+    sel = df["design"] == design
+    if condition is not None and "condition" in df.columns:
+        sel &= df["condition"] == condition
+    vals = df.loc[sel, column]
+    return float(vals.iloc[0]) if len(vals) else math.nan
+
+
+def _improvement(opt: float, orig: float) -> float:
+    if not (np.isfinite(opt) and np.isfinite(orig)) or orig == 0:
+        return math.nan
+    return 100.0 * (1.0 - opt / orig)
+
+
+def design_table(experiment=None, optimum_design: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per (design, member) with tip relief kind / amount / length and crowning: the
+    experiment's designs, plus the optimiser's ``optimum`` from the ``optimum_design`` table."""
+    from gear_core.optimize.run import optimum_table
+
+    frames = []
+    if experiment is not None:
+        frames += [optimum_table(d, name) for name, d in experiment.designs.items()]
+    if optimum_design is not None and len(optimum_design):
+        have = {n for f in frames for n in f["design"]}
+        frames.append(optimum_design[~optimum_design["design"].isin(have)])
+    if not frames:
+        return pd.DataFrame(columns=["design", "member", "tip_relief_kind", "tip_relief_amount_um",
+                                     "tip_relief_length_mm", "crowning_um"])
+    return pd.concat(frames, ignore_index=True)
+
+
+def _member_value(designs, design, member, column) -> float:
+    if designs is None or len(designs) == 0:
+        return math.nan
+    sel = designs[(designs["design"] == design) & (designs["member"] == member)]
+    return float(sel[column].iloc[0]) if len(sel) else math.nan
+
+
+def _rig_peaks(rig_rms: pd.DataFrame | None) -> pd.DataFrame | None:
+    if rig_rms is None or len(rig_rms) == 0:
+        return None
+    from gear_core.rig.campaign import design_peaks
+
+    pk = design_peaks(rig_rms)
+    pk = pk[pk["channel"] == "combined"].copy()
+    if "mesh_frequency_hz" in rig_rms.columns:
+        fm = rig_rms.groupby(["design", "speed_rpm"])["mesh_frequency_hz"].first()
+        pk["peak_mesh_frequency_hz"] = [float(fm.get((d, s), math.nan))
+                                        for d, s in zip(pk["design"], pk["peak_speed_rpm"])]
+    return pk
+
+
+def paper_comparison(*, ltca: pd.DataFrame | None = None, designs: pd.DataFrame | None = None,
+                     dynamic_summary: pd.DataFrame | None = None, rig_rms: pd.DataFrame | None = None,
+                     pinion_teeth: int | None = None) -> pd.DataFrame:
+    """Our numbers beside the paper's (:data:`PAPER`), one row per (paper number, our design).
+
+    Inputs (each optional; a missing one gives NaN in ``ours`` and the note "not computed"):
+
+    - ``ltca``: the LTCA summary (design, condition, pplte_um, pplte_elastic_um,
+      max_contact_pressure_mpa ...). PPLTE rows are given for the total LTE (our default) and,
+      as extra rows, for its elastic part LTE - STE (the paper leaves the reading open).
+    - ``designs``: :func:`design_table` (Table 4).
+    - ``dynamic_summary``: natural_frequency_hz, peak_rms_acceleration_mps2 per design/condition.
+    - ``rig_rms``: the test-rig RMS table; peaks by :func:`gear_core.rig.campaign.design_peaks`
+      (channel 'combined'), mesh frequency at the peak from its ``mesh_frequency_hz`` column or
+      z1 n / 60 with ``pinion_teeth``.
+
+    Columns: :data:`COMPARISON_COLUMNS` (``ours`` / ``paper`` in ``unit``; ``difference`` = ours -
+    paper; ``difference_percent`` relative to the paper).
+    """
+    rig = _rig_peaks(rig_rms)
+    rig_synthetic = bool(rig_rms is not None and "synthetic" in rig_rms.columns and rig_rms["synthetic"].any())
+    out = []
+
+    def row(p, design, ours, note=""):
+        notes = [n for n in (p["note"], note) if n]
+        if not np.isfinite(ours):
+            notes.insert(0, "not computed")
+        out.append(dict(key=p["key"], quantity=p["quantity"], design=design, condition=p["condition"],
+                        ours=float(ours), paper=p["paper"], unit=p["unit"], source=p["source"],
+                        note="; ".join(notes)))
+
+    def opt_designs(present_in):
+        """Our designs standing for the paper's optimum: those present, else both (NaN)."""
+        found = [d for d in OPTIMUM_DESIGNS if any(d in set(t["design"]) for t in present_in
+                                                   if t is not None and len(t) and "design" in t)]
+        return found or list(OPTIMUM_DESIGNS)
+
+    ltca_opts = opt_designs([ltca])
+    dyn_opts = opt_designs([dynamic_summary])
+    for p in PAPER:
+        k, c = p["key"], p["condition"]
+        if k == "pplte_original":
+            row(p, "original", _value(ltca, "original", c, "pplte_um"), "total LTE")
+            row(dict(p, quantity="PPLTE (elastic part)"), "original",
+                _value(ltca, "original", c, "pplte_elastic_um"), "elastic part LTE - STE")
+        elif k.startswith(("tip_relief_", "crowning_")):
+            member = k.rsplit("_", 1)[1]
+            column = {"tip_relief_amount": "tip_relief_amount_um", "tip_relief_length": "tip_relief_length_mm",
+                      "crowning": "crowning_um"}[k.rsplit("_", 1)[0]]
+            for d in opt_designs([designs]):
+                note = "the paper's design, taken as input" if d == "paper_optimum" else "our optimiser"
+                row(p, d, _member_value(designs, d, member, column), note)
+        elif k == "pplte_optimum":
+            for d in ltca_opts:
+                row(p, d, _value(ltca, d, c, "pplte_um"), "total LTE")
+                row(dict(p, quantity="PPLTE (elastic part)"), d, _value(ltca, d, c, "pplte_elastic_um"),
+                    "elastic part LTE - STE")
+        elif k == "pplte_improvement":
+            for d in ltca_opts:
+                for col, q, n in (("pplte_um", p["quantity"], "total LTE"),
+                                  ("pplte_elastic_um", "PPLTE improvement (elastic part)", "elastic part")):
+                    row(dict(p, quantity=q), d,
+                        _improvement(_value(ltca, d, c, col), _value(ltca, "original", c, col)),
+                        f"100 (1 - {d} / original), {n}")
+        elif k == "max_contact_pressure_optimum":
+            for d in ltca_opts:
+                row(p, d, _value(ltca, d, c, "max_contact_pressure_mpa"), "flank contact (corner contact excluded)")
+        elif k == "peak_rms_original":
+            row(p, "original", _value(dynamic_summary, "original", c, "peak_rms_acceleration_mps2"))
+        elif k == "peak_rms_optimum":
+            for d in dyn_opts:
+                row(p, d, _value(dynamic_summary, d, c, "peak_rms_acceleration_mps2"))
+        elif k == "peak_rms_improvement":
+            for d in dyn_opts:
+                row(p, d, _improvement(_value(dynamic_summary, d, c, "peak_rms_acceleration_mps2"),
+                                       _value(dynamic_summary, "original", c, "peak_rms_acceleration_mps2")),
+                    f"100 (1 - {d} / original)")
+        elif k == "natural_frequency_original":
+            row(p, "original", _value(dynamic_summary, "original", c, "natural_frequency_hz"))
+        elif k == "natural_frequency_optimum":
+            for d in dyn_opts:
+                row(p, d, _value(dynamic_summary, d, c, "natural_frequency_hz"))
+        elif k.startswith("rig_"):
+            note = "virtual rig (synthetic recordings)" if rig_synthetic else ""
+            designs_rig = ["original"] if k.endswith("_original") else opt_designs([rig])
+            for d in designs_rig:
+                peak = _value(rig, d, None, "peak_rms_mps2")
+                if k.startswith("rig_peak_rms"):
+                    row(p, d, peak, note)
+                elif k == "rig_peak_reduction":
+                    row(p, d, _improvement(peak, _value(rig, "original", None, "peak_rms_mps2")),
+                        "; ".join(x for x in (f"100 (1 - {d} / original)", note) if x))
+                else:
+                    fm = _value(rig, d, None, "peak_mesh_frequency_hz")
+                    if not np.isfinite(fm) and pinion_teeth:
+                        fm = _value(rig, d, None, "peak_speed_rpm") * pinion_teeth / 60.0
+                    row(p, d, fm, note)
+        else:   # pragma: no cover - every PAPER key is handled above
+            raise KeyError(k)
+    df = pd.DataFrame(out)
+    df["difference"] = df["ours"] - df["paper"]
+    df["difference_percent"] = 100.0 * df["difference"] / df["paper"]
+    return df[COMPARISON_COLUMNS]
