@@ -264,7 +264,7 @@ def generate_flank(member: Member, n_points: int = 200) -> Flank:
     nxr, nyr = c * nxg - s * nyg, s * nxg + c * nyg
     x, y, nx, ny = -xr, yr, -nxr, nyr
     roll = np.where(kind == INVOLUTE, np.sqrt(np.maximum(x**2 + y**2 - member.base_radius_m**2, 0)), np.nan)
-    order = np.argsort(np.hypot(x, y), kind="stable")   # root to tip
+    order = np.argsort(-np.arctan2(x, y), kind="stable")   # root-space centre to tip: the angle from +y falls
     return Flank(x[order], y[order], nx[order], ny[order], kind[order], roll[order])
 
 

@@ -31,7 +31,6 @@ assumes mm).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -47,34 +46,7 @@ MEMBERS = ("pinion", "gear")
 _H_ROLL = 1e-9   # m, step for the slope of the deviation
 
 
-@dataclass(frozen=True)
-class Profile:
-    """Unmodified right flank, ordered from the root-space centre to the tip (angle from +y
-    decreasing), arrays of length n."""
-
-    x_m: np.ndarray
-    y_m: np.ndarray
-    nx: np.ndarray
-    ny: np.ndarray
-    kind: np.ndarray
-    roll_m: np.ndarray
-
-
-def right_profile(member: Member, n_points: int = 200) -> Profile:
-    """The generated right flank, sorted along the flank by its angle from +y.
-
-    The angle from +y decreases monotonically from pi/z at the root-space centre to psi(r_a) at
-    the tip for a gear without undercut (root arc, trochoid and involute all turn the same way),
-    so sorting by it is robust where sorting by radius is not (the root-arc points share one
-    radius).
-    """
-    f = geometry.generate_flank(member, n_points)
-    angle = np.arctan2(f.x_m, f.y_m)
-    order = np.argsort(-angle, kind="stable")
-    return Profile(f.x_m[order], f.y_m[order], f.nx[order], f.ny[order], f.kind[order], f.roll_m[order])
-
-
-def _tangent(p: Profile):
+def _tangent(p: geometry.Flank):
     """Unit profile tangent towards the tip, perpendicular to the normal."""
     tx, ty = -p.ny, p.nx
     dx, dy = np.gradient(p.x_m), np.gradient(p.y_m)
@@ -93,7 +65,7 @@ def member_surface(member: Member, modification: FlankModification | None,
     if n_face < 2:
         raise ValueError(f"n_face must be at least 2, got {n_face}")
     mod = modification if modification is not None else FlankModification()
-    p = right_profile(member, n_profile)
+    p = geometry.generate_flank(member, n_profile)
     b = member.face_width_m
     z = np.linspace(-0.5 * b, 0.5 * b, n_face)
     inv = p.kind == geometry.INVOLUTE

@@ -255,8 +255,6 @@ def test_thin_tip_warns():
         member(12, 0.7).check("pinion")
 
 
-@pytest.mark.xfail(strict=True, reason="generate_flank sorts by radius; the root-arc points share one "
-                   "radius, so their order is scrambled by rounding (reported to the lead)")
 def test_flank_points_run_along_the_flank_from_the_root_space_centre():
     f = g.generate_flank(member(20), 200)
     angle = np.arctan2(f.x_m, f.y_m)              # from +y, clockwise positive

@@ -38,7 +38,7 @@ import pandas as pd
 from matplotlib.path import Path
 from scipy.spatial import Delaunay, cKDTree
 
-from ..geometry import Member, generate_flank, involute_point
+from ..geometry import Member, involute_point, tooth_outline
 from .energy import ComplianceError, default_inner_radius_m, effective_moduli, load_geometry
 
 
@@ -71,26 +71,9 @@ class SectorMesh:
     boundary: np.ndarray   # (2, nb) boundary polygon
 
 
-def _tooth_polyline(member: Member, n_points: int):
-    """One tooth from the right root-space centre over the tip to the left one (clockwise about the
-    tooth, i.e. counterclockwise for the body below). Built from geometry.generate_flank, with the
-    points ordered by polar angle: geometry.tooth_outline orders them by radius, which interleaves
-    root-circle and fillet points near their junction (all at r ~ r_f) and folds the polyline."""
-    f = generate_flank(member, n_points)
-    ang = np.arctan2(f.x_m, f.y_m)
-    order = np.argsort(-ang, kind="stable")          # from the root-space centre to the tip
-    x, y = f.x_m[order], f.y_m[order]
-    keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9 * member.module_m])
-    x, y = x[keep], y[keep]
-    psi_tip = float(member.half_thickness_angle(member.tip_radius_m))
-    ta = np.linspace(psi_tip, -psi_tip, 11)[1:-1]
-    ra = member.tip_radius_m
-    return (np.concatenate([x, ra * np.sin(ta), -x[::-1]]), np.concatenate([y, ra * np.cos(ta), y[::-1]]))
-
-
 def sector_polygon(member: Member, n_teeth: int, r_int: float, n_outline: int = 400):
     """Closed polygon (counterclockwise) of n_teeth teeth on the rim down to r_int."""
-    xo, yo = _tooth_polyline(member, n_outline)
+    xo, yo = (v[::-1] for v in tooth_outline(member, n_outline))   # right root space, tip, left
     # k = 0 is the rightmost tooth; x, y run from the right end to the left end
     step = 2 * math.pi / member.teeth
     k0 = (n_teeth - 1) / 2
