@@ -128,19 +128,27 @@ def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, band_
 
 
 def pack_pairs(gap_m, cutoff_m):
-    """Drop the points whose gap exceeds the first contact by more than ``cutoff_m`` and pack the
-    tooth pairs that are left first: returns the pruned gap and ``order[b, w]``, the pair index of
-    each of the w packed slots (slots beyond a position's own pairs hold +inf gaps)."""
+    """Drop the points whose gap exceeds the first contact by more than ``cutoff_m`` and pack
+    what is left: the tooth pairs that can touch first (``order[b, w]``: pair index of each of
+    the w slots), and within each pair the face slices that can touch first (``slices[b, w, m]``:
+    slice index of each of the m slots). Unused slots hold +inf gaps.
+
+    Returns the pruned full gap [b, k, n], the packed gap [b, w, m], order and slices.
+    """
     gap = np.array(gap_m, dtype=float)
     nb = gap.shape[0]
     first = np.where(np.isfinite(gap), gap, np.inf).reshape(nb, -1).min(axis=1)
     gap[gap - first[:, None, None] > cutoff_m] = np.inf
-    reachable = np.isfinite(gap).any(axis=2)
+    finite = np.isfinite(gap)
+    reachable = finite.any(axis=2)
     width = int(reachable.sum(axis=1).max())
     order = np.argsort(~reachable, axis=1, kind="stable")[:, :width]
     rows = np.arange(nb)[:, None]
-    packed = np.where(reachable[rows, order][..., None], gap[rows, order], np.inf)
-    return gap, packed, order
+    by_pair = gap[rows, order]                                          # [b, w, n]
+    depth = max(int(np.isfinite(by_pair).sum(axis=2).max()), 1)
+    slices = np.argsort(~np.isfinite(by_pair), axis=2, kind="stable")[:, :, :depth]
+    packed = np.take_along_axis(by_pair, slices, axis=2)
+    return gap, packed, order, slices
 
 
 class ContactModel:
@@ -211,9 +219,10 @@ class ContactModel:
         t = (x - i0)[..., None, None]
         return (1 - t) * blocks[i0] + t * blocks[i0 + 1]
 
-    def _blocks(self, gap, roll1, roll2, corner):
+    def _blocks(self, gap, roll1, roll2, corner, slices=None):
         """Structural blocks of both teeth at each pair's mean contact roll, and the radius of
-        relative curvature at every point (a rounded tip edge at a corner contact)."""
+        relative curvature at every point (a rounded tip edge at a corner contact). With
+        ``slices`` [b, w, m] the arrays are packed and the blocks are taken at those slices."""
         finite = np.isfinite(gap)
         count = np.maximum(finite.sum(axis=2), 1)
         mean1 = np.where(finite, roll1, 0.0).sum(axis=2) / count
@@ -222,6 +231,9 @@ class ContactModel:
         mean1 = np.where(finite.any(axis=2), mean1, 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m))
         mean2 = np.where(finite.any(axis=2), mean2, self.pair.line_of_action_length_m - mean1)
         bending = self.structure_blocks("pinion", mean1) + self.structure_blocks("gear", mean2)
+        if slices is not None:
+            bending = np.take_along_axis(np.take_along_axis(bending, slices[..., :, None], axis=2),
+                                         slices[..., None, :], axis=3)
         r1, r2 = np.maximum(roll1, 1e-6), np.maximum(roll2, 1e-6)
         radius = r1 * r2 / (r1 + r2)
         edge = TIP_EDGE_RADIUS_COEF * self.pair.pinion.module_m
@@ -235,14 +247,21 @@ class ContactModel:
             self._single = self.force_n / np.linalg.solve(B, np.ones(B.shape[0])).sum()
         return self._single
 
-    def _contact_fn(self, radius_m):
-        """Load-dependent half-space blocks H(b) (Hertz half-widths from the slice loads)."""
+    def _contact_fn(self, radius_m, slices=None):
+        """Load-dependent half-space blocks H(b) (Hertz half-widths from the slice loads), for all
+        slices or for the packed ``slices`` [..., m] of each block."""
         dz, n = self.grid.face_step_m, self.grid.face_m.size
         log_beta, table = contact._strip_table(max(64, 1 << n.bit_length()))
         table = table[:, :n]
         lb0, dlb = log_beta[0], log_beta[1] - log_beta[0]
-        i, j = np.indices((n, n))
-        flat = j * n + np.abs(i - j)            # H[i, j] = G(b_j / dz, |i - j|)
+        if slices is None:
+            slices = np.broadcast_to(np.arange(n), radius_m.shape)
+        m = slices.shape[-1]
+        # H[i, j] = G(b_j / dz, |s_i - s_j|): column j of the table row of b_j
+        # flat index into cols [..., j, k] for H[..., i, j]: block offset + j n + |s_i - s_j|
+        lead = slices.shape[:-1]
+        block = np.arange(int(np.prod(lead))).reshape(lead)[..., None, None] * (m * n)
+        flat = block + np.arange(m)[None, :] * n + np.abs(slices[..., :, None] - slices[..., None, :])
         scale = 1.0 / (np.pi * self.e_star_pa * dz)
         w_floor = 1e-3 * self.force_n / (n * dz)   # unloaded slices: the width of a light load
 
@@ -254,7 +273,7 @@ class ContactModel:
             t = (x - i0)[..., None]
             cols = table[i0]
             cols += t * (table[i0 + 1] - cols)                      # [..., j, k]
-            return scale * cols.reshape(cols.shape[:-2] + (n * n,))[..., flat], b
+            return scale * cols.reshape(-1)[flat], b
 
         return fn
 
@@ -266,18 +285,23 @@ class ContactModel:
         open under the final approach, and the solve is repeated without dropping if one does not.
         """
         single = self._estimates()
+        rows = np.arange(gap.shape[0])[:, None]
         for cutoff in (3 * single + 1e-6, np.inf):
-            pruned, packed, order = pack_pairs(gap, cutoff)
-            rows = np.arange(gap.shape[0])[:, None]
-            bending, radius = self._blocks(packed, roll1[rows, order], roll2[rows, order], corner[rows, order])
-            st = solve_loaded_contact(packed, bending, self._contact_fn(radius), force_n, band_m=single)
+            pruned, packed, order, slices = pack_pairs(gap, cutoff)
+            sub = lambda a: np.take_along_axis(a[rows, order], slices, axis=2)   # noqa: E731
+            bending, radius = self._blocks(packed, sub(roll1), sub(roll2), sub(corner), slices)
+            st = solve_loaded_contact(packed, bending, self._contact_fn(radius, slices), force_n, band_m=single)
             dropped = np.isfinite(gap) & ~np.isfinite(pruned)
             if not (dropped & (gap <= st.lte_m[:, None, None])).any():
                 break
         loads = np.zeros(gap.shape)
         half = np.zeros(gap.shape)
-        loads[rows, order] = st.loads_n
-        half[rows, order] = st.half_width_m
+        full_l = np.zeros(order.shape + (gap.shape[2],))
+        full_h = np.zeros_like(full_l)
+        np.put_along_axis(full_l, slices, st.loads_n, axis=2)
+        np.put_along_axis(full_h, slices, st.half_width_m, axis=2)
+        loads[rows, order] = full_l
+        half[rows, order] = full_h
         return LoadedState(loads, st.lte_m, half, st.iterations)
 
     def solve(self, sep: Separation, force_n: float | None = None) -> LoadedState:
