@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import re
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -28,7 +29,7 @@ __all__ = [
     "PAPER", "paper_table", "paper_comparison", "design_table", "COMPARISON_COLUMNS", "OPTIMUM_DESIGNS",
     "write_report", "table_html", "SECTIONS", "REPORT_NAME", "figure_section",
     "FIGURE_ASSETS", "TABLE_ASSETS", "stored_figures", "rig_figures", "report_tables",
-    "build_from_store", "latest_report", "ReportError",
+    "build", "build_from_store", "latest_versions", "ReportResult", "latest_report", "ReportError",
 ]
 
 ASSET = "report"
@@ -96,7 +97,10 @@ def report_tables(experiment=None, *, ltca=None, optimum_design=None, dynamic_su
     if rig_rms is not None and len(rig_rms):
         from gear_core.rig.campaign import design_peaks
 
-        tables["rig_peaks"] = design_peaks(rig_rms)
+        pk = design_peaks(rig_rms)
+        order = {d: i for i, d in enumerate(("original", *OPTIMUM_DESIGNS))}
+        pk = pk.assign(_c=pk["channel"] != "combined", _d=pk["design"].map(order).fillna(len(order)))
+        tables["rig_peaks"] = pk.sort_values(["_c", "channel", "_d"]).drop(columns=["_c", "_d"])
     if optimum_design is not None and len(optimum_design):
         tables["optimisation"] = optimum_design
     if pareto_front is not None and len(pareto_front):
@@ -106,39 +110,66 @@ def report_tables(experiment=None, *, ltca=None, optimum_design=None, dynamic_su
     return tables
 
 
-def _try_load(asset, store_root):
+def _load(asset, version, store_root):
     from gear_core import store
 
+    if version is None:
+        return None
     try:
-        version = store.latest(asset, store_root=store_root)
-        return version, store.load(asset, version, store_root=store_root)
+        return store.load(asset, version, store_root=store_root)
     except store.StoreError:
-        return None, None
+        return None
 
 
-def build_from_store(out_dir, experiment=None, *, store_root=None) -> Path:
-    """A report from the latest stored version of every summary asset (whatever is there)."""
+def latest_versions(assets=None, *, store_root=None) -> dict[str, str | None]:
+    """The store's latest version of each asset (None where it was never written)."""
     from gear_core import store
 
-    loaded = {a: _try_load(a, store_root) for a in (*TABLE_ASSETS, "rig_speed_frequency_map")}
-    frames = {a: df for a, (v, df) in loaded.items()}
-    out_dir = Path(out_dir)
+    out = {}
+    for a in assets or (*TABLE_ASSETS, *FIGURE_ASSETS, "rig_speed_frequency_map"):
+        try:
+            out[a] = store.latest(a, store_root=store_root)
+        except store.StoreError:
+            out[a] = None
+    return out
+
+
+@dataclass
+class ReportResult:
+    path: Path                                    # report.html
+    tables: dict[str, pd.DataFrame]               # the report's tables (paper_comparison among them)
+    figures: dict[str, Path]                      # figure key -> source PNG (rig ones: temporary, gone)
+    versions: dict[str, str | None]               # store versions read
+
+
+def build(out_dir, experiment=None, versions: dict[str, str | None] | None = None, *,
+          store_root=None) -> ReportResult:
+    """Write a report into ``out_dir`` from the given store versions of the summary assets
+    (asset -> version; missing or None: that part is "not computed"). Default: the latest ones."""
+    from gear_core import store
+
+    versions = dict(latest_versions(store_root=store_root) if versions is None else versions)
+    frames = {a: _load(a, versions.get(a), store_root) for a in (*TABLE_ASSETS, "rig_speed_frequency_map")}
     tables = report_tables(experiment, ltca=frames["ltca"], optimum_design=frames["optimum_design"],
                            dynamic_summary=frames["dynamic_summary"], rig_rms=frames["rig_rms"],
                            pareto_front=frames["pareto_front"])
     figures: dict[str, Path] = {}
     for asset in FIGURE_ASSETS:
-        try:
-            version = store.latest(asset, store_root=store_root)
-        except store.StoreError:
-            continue
-        figures.update({f"{asset}/{k}": p for k, p in stored_figures(asset, version, store_root=store_root).items()})
+        if versions.get(asset):
+            found = stored_figures(asset, versions[asset], store_root=store_root)
+            figures.update({f"{asset}/{k}": p for k, p in found.items()})
     with tempfile.TemporaryDirectory() as tmp:
         figures.update(rig_figures(tmp, rig_rms=frames["rig_rms"], speed_frequency_map=frames["rig_speed_frequency_map"],
                                    test_vs_simulation=frames["test_vs_simulation"],
                                    pinion_teeth=experiment.pinion.teeth if experiment is not None else None))
-        prov = {a: v for a, (v, _) in loaded.items() if v is not None}
-        return write_report(out_dir, tables, figures, experiment, provenance=prov)
+        prov = {a: v for a, v in versions.items() if v}
+        path = write_report(out_dir, tables, figures, experiment, provenance=prov)
+    return ReportResult(path, tables, figures, versions)
+
+
+def build_from_store(out_dir, experiment=None, *, store_root=None) -> Path:
+    """A report from the latest stored version of every summary asset (whatever is there)."""
+    return build(out_dir, experiment, store_root=store_root).path
 
 
 def latest_report(*, store_root=None) -> Path:

@@ -181,14 +181,11 @@ def paper_comparison(*, ltca: pd.DataFrame | None = None, designs: pd.DataFrame 
                         ours=float(ours), paper=p["paper"], unit=p["unit"], source=p["source"],
                         note="; ".join(notes)))
 
-    def opt_designs(present_in):
-        """Our designs standing for the paper's optimum: those present, else both (NaN)."""
-        found = [d for d in OPTIMUM_DESIGNS if any(d in set(t["design"]) for t in present_in
-                                                   if t is not None and len(t) and "design" in t)]
-        return found or list(OPTIMUM_DESIGNS)
+    def opt_designs(_tables=None):
+        """Our designs standing for the paper's optimum: always both, "not computed" where absent."""
+        return list(OPTIMUM_DESIGNS)
 
-    ltca_opts = opt_designs([ltca])
-    dyn_opts = opt_designs([dynamic_summary])
+    ltca_opts = dyn_opts = opt_designs()
     for p in PAPER:
         k, c = p["key"], p["condition"]
         if k == "pplte_original":

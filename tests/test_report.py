@@ -1,0 +1,109 @@
+"""gear_core.report without a browser: the paper's numbers, the comparison arithmetic, the HTML."""
+
+import math
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from gear_core import report as R
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from test_report_browser import synthetic_inputs  # noqa: E402
+
+
+def test_paper_table_holds_the_papers_numbers_with_sources():
+    t = R.paper_table()
+    assert t["source"].str.len().gt(0).all()
+    def val(key, cond):
+        return t[(t.key == key) & (t.condition == cond)].paper.tolist()
+    assert [val("pplte_original", c)[0] for c in ("ideal", "horizontal", "vertical")] == [0.721, 0.721, 0.720]
+    assert [val("pplte_optimum", c)[0] for c in ("ideal", "horizontal", "vertical")] == [0.191, 0.197, 0.192]
+    assert [val("pplte_improvement", c)[0] for c in ("ideal", "horizontal", "vertical")] == [73.5, 72.7, 73.3]
+    assert [val("max_contact_pressure_optimum", c)[0] for c in ("ideal", "horizontal", "vertical")] == [1029.0, 1076.0, 986.1]
+    assert [val("peak_rms_original", c)[0] for c in ("ideal", "horizontal", "vertical")] == [77.38, 99.54, 96.32]
+    assert [val("peak_rms_optimum", c)[0] for c in ("ideal", "horizontal", "vertical")] == [36.30, 40.49, 39.63]
+    assert [val("peak_rms_improvement", c)[0] for c in ("ideal", "horizontal", "vertical")] == [53.1, 59.3, 58.9]
+    assert set(t[t.key == "natural_frequency_original"].paper) == {7500.0}
+    assert set(t[t.key == "natural_frequency_optimum"].paper) == {8167.0}
+    rig = t[t.condition == "rig"].set_index("key").paper
+    assert (rig["rig_peak_rms_original"], rig["rig_peak_rms_optimum"], rig["rig_peak_reduction"]) == (29.35, 10.53, 64.1)
+    assert (rig["rig_peak_mesh_frequency_original"], rig["rig_peak_mesh_frequency_optimum"]) == (9300.0, 9100.0)
+    assert set(t[t.source == "Table 4"].paper) == {6.0, 0.83}
+    # the paper's improvements follow from its own tables (a check of our transcription)
+    for c in ("ideal", "horizontal", "vertical"):
+        o, p = val("pplte_original", c)[0], val("pplte_optimum", c)[0]
+        assert 100 * (1 - p / o) == pytest.approx(val("pplte_improvement", c)[0], abs=0.1)
+        o, p = val("peak_rms_original", c)[0], val("peak_rms_optimum", c)[0]
+        assert 100 * (1 - p / o) == pytest.approx(val("peak_rms_improvement", c)[0], abs=0.1)
+    assert 100 * (1 - 10.53 / 29.35) == pytest.approx(64.1, abs=0.05)
+
+
+def test_comparison_arithmetic_on_synthetic_tables(tmp_path):
+    exp, t, _ = synthetic_inputs(tmp_path)
+    tables = R.report_tables(exp, **t)
+    cmp = tables["paper_comparison"]
+    assert list(cmp.columns) == R.COMPARISON_COLUMNS
+    np.testing.assert_allclose(cmp.difference, cmp.ours - cmp.paper)
+    np.testing.assert_allclose(cmp.difference_percent, 100 * (cmp.ours - cmp.paper) / cmp.paper)
+    row = cmp[(cmp.key == "pplte_original") & (cmp.quantity == "PPLTE") & (cmp.condition == "ideal")].iloc[0]
+    assert row.ours == pytest.approx(0.7) and row.difference == pytest.approx(0.7 - 0.721)
+    imp = cmp[(cmp.key == "pplte_improvement") & (cmp.quantity == "PPLTE improvement")]
+    assert set(imp.design) == {"paper_optimum", "optimum"}
+    assert imp.set_index("design").loc["optimum", "ours"].iloc[0] == pytest.approx(75.0)
+    ca = cmp[cmp.key == "tip_relief_amount_pinion"].set_index("design").ours
+    assert ca["paper_optimum"] == 6.0 and ca["optimum"] == 7.0
+    # dynamics: our optimum present, paper_optimum not: reported as not computed, not dropped
+    dyn = cmp[(cmp.key == "peak_rms_improvement") & (cmp.condition == "ideal")].set_index("design")
+    assert dyn.loc["optimum", "ours"] == pytest.approx(100 * (1 - 35 / 80))
+    assert math.isnan(dyn.loc["paper_optimum", "ours"]) and "not computed" in dyn.loc["paper_optimum", "note"]
+    rig = cmp[cmp.key == "rig_peak_reduction"].set_index("design")
+    assert rig.loc["optimum", "ours"] == pytest.approx(60.0) and "synthetic" in rig.loc["optimum", "note"]
+    fm = cmp[cmp.key == "rig_peak_mesh_frequency_original"].ours.iloc[0]
+    assert fm == pytest.approx(20 * 30000 / 60)
+
+
+def test_comparison_with_nothing_computed_is_all_not_computed():
+    cmp = R.paper_comparison()
+    assert len(cmp) >= len(R.PAPER)
+    assert cmp.ours.isna().all() and cmp.note.str.startswith("not computed").all()
+    assert set(cmp.paper) == set(R.paper_table().paper)
+
+
+def test_report_html_is_self_contained_and_degrades(tmp_path):
+    path = R.write_report(tmp_path / "out", {}, {"ltca_lte/transmission_error": tmp_path / "missing.png"}, None)
+    text = path.read_text()
+    assert path.name == "report.html"
+    assert text.count("not computed") >= 8
+    assert "Figure ltca_lte/transmission_error: not computed" in text
+    assert not re.search(r"(src|href)=\"(https?:)?//", text) and "<script" not in text.lower()
+
+
+def test_report_copies_figures_beside_it_with_relative_links(tmp_path):
+    exp, t, figs = synthetic_inputs(tmp_path)
+    path = R.write_report(tmp_path / "out", R.report_tables(exp, **t), figs, exp)
+    srcs = re.findall(r'<img src="([^"]+)"', path.read_text())
+    assert len(srcs) == len(figs)
+    for s in srcs:
+        assert "/" not in s and (path.parent / s).is_file()
+    text = path.read_text()
+    for anchor in ("geometry", "te", "stiffness", "pressure", "optimisation", "dynamics", "rig", "paper"):
+        assert f'id="{anchor}"' in text
+    assert "Table 3: PPLTE of the original design" in text and "0.721" in text
+
+
+@pytest.mark.parametrize("key, section", [
+    ("tooth_geometry/profiles", "geometry"), ("ltca_lte/pressure_original", "pressure"),
+    ("ltca_lte/mesh_stiffness", "stiffness"), ("pareto_front/pareto", "optimisation"),
+    ("dynamic_summary/rms_acceleration", "dynamics"), ("rig_speed_frequency_map_optimum", "rig"),
+    ("something_else", None)])
+def test_figure_sections(key, section):
+    assert R.figure_section(key) == section
+
+
+def test_latest_report_without_store_says_so(tmp_path):
+    with pytest.raises(R.ReportError, match="no report in the store"):
+        R.latest_report(store_root=tmp_path)
