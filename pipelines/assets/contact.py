@@ -51,11 +51,29 @@ def tooth_compliance(context: dg.AssetExecutionContext, experiment: pd.DataFrame
                                        "method": comp.method, "face_slices": comp.n_slices})
 
 
+def _with_optimum(exp, experiment: pd.DataFrame, store: StoreResource):
+    """The experiment with the optimiser's design `optimum` added when it has been computed for
+    this very experiment (the latest ``optimum_design`` whose recorded input is this experiment's
+    version). Read from the store, so the LTCA of the file's designs does not wait for a study."""
+    import json
+
+    from gear_core.optimize import with_optimum
+
+    rows = gear_store.versions("optimum_design", store_root=store.path())
+    mine = gear_store.version_of(experiment)
+    rows = rows[[json.loads(i).get("experiment") == mine for i in rows["inputs"]]] if len(rows) else rows
+    if rows.empty:
+        return exp
+    table = gear_store.load("optimum_design", rows["version"].iloc[-1], store_root=store.path())
+    return with_optimum(exp, table)
+
+
 @dg.multi_asset(
-    group_name=GROUP, code_version="1",
+    group_name=GROUP, code_version="1", deps=["optimum_design"],
     outs={
         "ltca": dg.AssetOut(kinds={"pandas", "parquet"}, description=(
-            "LTCA summary per design and condition: PPLTE (total and elastic), mean mesh stiffness "
+            "LTCA summary per design (those of the file, and `optimum` once the optimiser has "
+            "produced it) and condition: PPLTE (total and elastic), mean mesh stiffness "
             "(secant and tangent), maximum contact pressure and pair load, contact pattern.")),
         "ltca_lte": dg.AssetOut(kinds={"pandas", "parquet"}, description=(
             "Loaded and static TE, load per pair, mesh stiffness (secant, tangent, per pair) and "
@@ -66,7 +84,7 @@ def tooth_compliance(context: dg.AssetExecutionContext, experiment: pd.DataFrame
 )
 def ltca_assets(context: dg.AssetExecutionContext, experiment: pd.DataFrame, tooth_compliance: pd.DataFrame,
                 experiment_file: ExperimentResource, store: StoreResource):
-    exp = _experiment(experiment, experiment_file)
+    exp = _with_optimum(_experiment(experiment, experiment_file), experiment, store)
     model = ltca.ContactModel.from_experiment(exp, ToothCompliance.from_frame(tooth_compliance))
     lte, dist, summary, elapsed = ltca.run_experiment(exp, model=model)
     context.log.info(f"LTCA of {summary.shape[0]} design/condition cases in {elapsed:.2f} s")
