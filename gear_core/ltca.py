@@ -240,11 +240,17 @@ class ContactModel:
         return bending, np.where(corner, np.minimum(radius, edge), radius)
 
     def _estimates(self):
-        """Approach of one pair carrying the whole load evenly over the face, bending only."""
+        """Approach of one pair at mid-path carrying the whole load evenly over the face
+        (structure and contact): the scale of the deflections, used for the first active set
+        and for dropping points the deflections cannot reach."""
         if self._single is None:
             mid = 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m)
-            B = self.structure_blocks("pinion", mid) + self.structure_blocks("gear", self.pair.line_of_action_length_m - mid)
-            self._single = self.force_n / np.linalg.solve(B, np.ones(B.shape[0])).sum()
+            mid2 = self.pair.line_of_action_length_m - mid
+            n = self.grid.face_m.size
+            B = self.structure_blocks("pinion", mid) + self.structure_blocks("gear", mid2)
+            radius = np.full((1, 1, n), mid * mid2 / (mid + mid2))
+            H, _ = self._contact_fn(radius)(np.full((1, 1, n), self.force_n / n))
+            self._single = self.force_n / np.linalg.solve(B + H[0, 0], np.ones(n)).sum()
         return self._single
 
     def _contact_fn(self, radius_m, slices=None):
