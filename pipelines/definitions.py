@@ -2,8 +2,16 @@
 
 Assets, asset checks, sensors, schedules and jobs at module scope of every module under
 ``pipelines/assets/`` are collected automatically (a new domain module needs no edit here),
-plus the platform's resources and an automation sensor that runs by default (Dagster's own
-default sensor is stopped by default), which evaluates the assets' automation conditions.
+plus the platform pieces:
+
+- :mod:`pipelines.sources`: the observed sources ``experiment_toml`` and ``rig_folder`` (data
+  version = content hash), the ``observe_sources`` job and its 10-minute schedule;
+- :mod:`pipelines.automation`: the automation policy (eager cheap assets with code-version
+  changes, cron for the studies and the dynamic sweep), filled in where an asset declares no
+  condition, and the automation sensor ``gearcore_automation`` that runs by default (Dagster's
+  own default sensor is stopped by default);
+- :mod:`pipelines.checks`: cross-domain asset checks (optimum vs grid, paper bands, ...);
+- the platform's resources.
 """
 
 from __future__ import annotations
@@ -12,10 +20,12 @@ import importlib
 import pkgutil
 
 import dagster as dg
-
-from . import assets as _assets_pkg
 from dagster._core.definitions.unresolved_asset_job_definition import UnresolvedAssetJobDefinition
 
+from . import assets as _assets_pkg
+from . import checks as _checks
+from . import sources as _sources
+from .automation import apply_policy, automation_sensor
 from .resources import default_resources
 
 
@@ -23,14 +33,6 @@ def asset_modules() -> list:
     return [importlib.import_module(f"{_assets_pkg.__name__}.{m.name}")
             for m in sorted(pkgutil.iter_modules(_assets_pkg.__path__), key=lambda m: m.name)
             if not m.name.startswith("_")]
-
-
-automation_sensor = dg.AutomationConditionSensorDefinition(
-    "gearcore_automation", target=dg.AssetSelection.all(),
-    default_status=dg.DefaultSensorStatus.RUNNING, minimum_interval_seconds=30,
-    description="Evaluates the assets' automation conditions (eager cheap assets, code-version changes).",
-)
-
 
 
 def _collect(modules, kinds) -> list:
@@ -44,11 +46,13 @@ def _collect(modules, kinds) -> list:
 
 
 _modules = asset_modules()
+_platform = [_sources, _checks]
+all_assets = apply_policy([*_sources.SOURCE_ASSETS, *dg.load_assets_from_modules(_modules)])
 defs = dg.Definitions(
-    assets=dg.load_assets_from_modules(_modules),
-    asset_checks=dg.load_asset_checks_from_modules(_modules),
-    sensors=[automation_sensor, *_collect(_modules, dg.SensorDefinition)],
-    schedules=_collect(_modules, dg.ScheduleDefinition),
-    jobs=_collect(_modules, (dg.JobDefinition, UnresolvedAssetJobDefinition)),
+    assets=all_assets,
+    asset_checks=dg.load_asset_checks_from_modules([*_modules, _checks]),
+    sensors=[automation_sensor, *_collect([*_modules, *_platform], dg.SensorDefinition)],
+    schedules=_collect([*_modules, *_platform], dg.ScheduleDefinition),
+    jobs=_collect([*_modules, *_platform], (dg.JobDefinition, UnresolvedAssetJobDefinition)),
     resources=default_resources(),
 )

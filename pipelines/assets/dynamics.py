@@ -21,6 +21,9 @@ from ..io_manager import versioned
 from ..resources import ExperimentResource, StoreResource
 
 GROUP = "dynamics"
+# the sweep settings ([dynamics]) are read from the file: depend on the experiment table so a
+# changed setting makes these stale even when ltca_lte is unchanged
+EXPERIMENT = dg.AssetKey("experiment")
 CODE_VERSION = "dynamics-1"
 
 
@@ -32,7 +35,7 @@ def _md(df: pd.DataFrame) -> dg.MetadataValue:
     return dg.MetadataValue.md("\n".join(lines))
 
 
-@dg.asset(group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+@dg.asset(group_name=GROUP, code_version=CODE_VERSION, deps=[EXPERIMENT], kinds={"pandas", "parquet"},
           description="Steady-state SDOF mesh dynamics over the speed sweep (up and down), every "
                       "design and condition of ltca_lte: RMS acceleration (m/s^2), DTE RMS / p-p "
                       "(um), dynamic factor, contact loss, period, convergence.")
@@ -48,7 +51,7 @@ def dynamic_response(context: dg.AssetExecutionContext, ltca_lte: pd.DataFrame,
     return versioned(res.response, meta)
 
 
-@dg.asset(group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "png"},
+@dg.asset(group_name=GROUP, code_version=CODE_VERSION, deps=[EXPERIMENT], kinds={"pandas", "parquet", "png"},
           description="Per design and condition: natural frequency, peak RMS acceleration, its speed "
                       "and mesh frequency, improvement over `original` (paper Table 6 layout); "
                       "figures: RMS over speed per condition (Figure 12), DTE at the peak speed.")
@@ -75,7 +78,7 @@ def dynamic_summary(context: dg.AssetExecutionContext, dynamic_response: pd.Data
     return versioned(summ, meta)
 
 
-@dg.asset(group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+@dg.asset(group_name=GROUP, code_version=CODE_VERSION, deps=[EXPERIMENT], kinds={"pandas", "parquet"},
           description="Steady-state acceleration y''(t) = sum amplitude cos(2 pi f t + phase) in mesh "
                       "orders (up sweep) per design, condition and speed, for the virtual rig.")
 def acceleration_harmonics(context: dg.AssetExecutionContext, ltca_lte: pd.DataFrame,

@@ -15,6 +15,7 @@ from gear_core.config import Experiment  # noqa: E402
 
 from ..io_manager import versioned  # noqa: E402
 from ..resources import ExperimentResource, StoreResource  # noqa: E402
+from ..sources import EXPERIMENT_SOURCE  # noqa: E402
 
 GROUP = "geometry"
 SURFACE_PROFILE_POINTS = 200
@@ -55,9 +56,10 @@ def _experiment(experiment: pd.DataFrame, experiment_file: ExperimentResource) -
 
 
 @dg.asset(
-    group_name=GROUP, code_version="1", kinds={"pandas", "parquet"},
+    group_name=GROUP, code_version="1", kinds={"pandas", "parquet"}, deps=[EXPERIMENT_SOURCE],
     description="The validated experiment file (defaults filled in), one row per key. Its data "
-                "version is the store version, which changes when the file's content does.",
+                "version is the store version, which changes when the file's content does. "
+                "Downstream of the observed source `experiment_toml`.",
 )
 def experiment(context: dg.AssetExecutionContext, experiment_file: ExperimentResource) -> dg.Output:
     exp = experiment_file.load()

@@ -12,9 +12,14 @@ test_vs_simulation       normalised test and simulation curves per design (paper
                          rig_rms and ``dynamic_response`` (dynamics), condition ideal, sweep 'up'
                          when the table has a direction column; metrics in the metadata.
 
-``rig_recordings_sensor`` (stopped by default) adds a partition and a run request for each new
-recording listed in runs.csv.
+``rig_recordings_sensor`` (RUNNING by default) is a file sensor on the rig folder: it adds a
+partition and requests a run for each new recording listed in runs.csv, and requests a run for a
+recording whose modification time or size changed (cursor: file name -> mtime_ns:size).
+All rig assets depend on the observed source ``rig_folder`` (through rig_recordings); the
+processing assets also on ``experiment`` (band, filter, normalisation come from the file).
 """
+
+import json
 
 import dagster as dg
 import pandas as pd
@@ -23,11 +28,14 @@ from gear_core import rig as R
 
 from ..io_manager import versioned
 from ..resources import ExperimentResource, project_path
+from ..sources import RIG_SOURCE
 
 GROUP = "rig"
 CODE_VERSION = "1"
 CONDITION = "ideal"
 rig_partitions = dg.DynamicPartitionsDefinition(name="rig_recordings")
+# processing settings ([rig] band, filter, normalisation) come from the file
+EXPERIMENT = dg.AssetKey("experiment")
 
 
 def _setup(experiment_file: ExperimentResource):
@@ -42,6 +50,7 @@ def _md_table(df: pd.DataFrame) -> dg.MetadataValue:
 
 
 @dg.asset(group_name=GROUP, partitions_def=rig_partitions, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+          deps=[RIG_SOURCE],
           description="One imported test-rig recording (samples in m/s^2), validated; empty if rejected.")
 def rig_recordings(context: dg.AssetExecutionContext, experiment_file: ExperimentResource) -> dg.Output:
     _, folder, settings = _setup(experiment_file)
@@ -75,7 +84,7 @@ def _process(rig_recordings, settings: R.RigSettings) -> R.CampaignResult:
 _all = dg.AssetIn("rig_recordings", partition_mapping=dg.AllPartitionMapping())
 
 
-@dg.asset(group_name=GROUP, ins={"rig_recordings": _all}, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+@dg.asset(group_name=GROUP, ins={"rig_recordings": _all}, deps=[EXPERIMENT], code_version=CODE_VERSION, kinds={"pandas", "parquet"},
           description="RMS of the band-passed acceleration per design, speed and channel (paper Figure 15).")
 def rig_rms(context: dg.AssetExecutionContext, experiment_file: ExperimentResource, rig_recordings) -> dg.Output:
     _, _, settings = _setup(experiment_file)
@@ -85,7 +94,7 @@ def rig_rms(context: dg.AssetExecutionContext, experiment_file: ExperimentResour
                                "band_hz": dg.MetadataValue.json(list(settings.band_hz))})
 
 
-@dg.asset(group_name=GROUP, ins={"rig_recordings": _all}, code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+@dg.asset(group_name=GROUP, ins={"rig_recordings": _all}, deps=[EXPERIMENT], code_version=CODE_VERSION, kinds={"pandas", "parquet"},
           description="Power spectral density per speed step and channel (paper Figure 16).")
 def rig_speed_frequency_map(context: dg.AssetExecutionContext, experiment_file: ExperimentResource,
                             rig_recordings) -> dg.Output:
@@ -96,7 +105,7 @@ def rig_speed_frequency_map(context: dg.AssetExecutionContext, experiment_file: 
 
 
 @dg.asset(group_name=GROUP, ins={"rig_rms": dg.AssetIn("rig_rms"), "dynamic_response": dg.AssetIn("dynamic_response")},
-          code_version=CODE_VERSION, kinds={"pandas", "parquet"},
+          deps=[EXPERIMENT], code_version=CODE_VERSION, kinds={"pandas", "parquet"},
           description="Normalised RMS of acceleration, test vs simulation, per design (paper Figure 17).")
 def test_vs_simulation(context: dg.AssetExecutionContext, experiment_file: ExperimentResource, rig_rms: pd.DataFrame,
                        dynamic_response: pd.DataFrame) -> dg.Output:
@@ -110,17 +119,48 @@ def test_vs_simulation(context: dg.AssetExecutionContext, experiment_file: Exper
                               "normalise": settings.normalise})
 
 
-@dg.sensor(name="rig_recordings_sensor", minimum_interval_seconds=60, default_status=dg.DefaultSensorStatus.STOPPED,
+def recording_stamps(folder, keys) -> dict[str, str]:
+    """File-sensor stamps ``"<mtime_ns>:<size>"`` of the listed recordings that are present."""
+    out = {}
+    for k in keys:
+        p = folder / k
+        if p.is_file():
+            st = p.stat()
+            out[k] = f"{st.st_mtime_ns}:{st.st_size}"
+    return out
+
+
+def plan_rig_requests(folder, settings, known_partitions, cursor: str | None):
+    """(new, modified, next_cursor) for the recordings listed in runs.csv.
+
+    The cursor is a JSON object {file name: "<mtime_ns>:<size>"}. A listed file that is not yet a
+    partition is new (add the partition, request a run); a known file whose stamp differs from
+    the cursor's is modified (request a run). A known file absent from the cursor (first tick)
+    is recorded, not re-run.
+    """
+    keys = R.list_recordings(folder, settings)
+    stamps = recording_stamps(folder, keys)
+    seen = json.loads(cursor) if cursor else {}
+    have = set(known_partitions)
+    new = [k for k in keys if k not in have]
+    modified = [k for k in keys if k in have and k in seen and k in stamps and seen[k] != stamps[k]]
+    return new, modified, json.dumps({**seen, **stamps}, sort_keys=True)
+
+
+@dg.sensor(name="rig_recordings_sensor", minimum_interval_seconds=60, default_status=dg.DefaultSensorStatus.RUNNING,
            asset_selection=[rig_recordings],
-           description="Adds a rig_recordings partition (and a run) for each new recording listed in runs.csv.")
+           description="File sensor on the rig folder ([rig] folder): adds a rig_recordings partition and "
+                       "requests a run for each new recording listed in runs.csv, and a run for a "
+                       "recording whose modification time or size changed (cursor: file name -> "
+                       "mtime_ns:size). RUNNING by default.")
 def rig_recordings_sensor(context: dg.SensorEvaluationContext, experiment_file: ExperimentResource):
     _, folder, settings = _setup(experiment_file)
     if not (folder / R.recordings.MANIFEST).is_file():
         return dg.SkipReason(f"{folder}: no runs.csv")
-    keys = R.list_recordings(folder, settings)
-    have = set(context.instance.get_dynamic_partitions(rig_partitions.name))
-    new = [k for k in keys if k not in have]
-    if not new:
-        return dg.SkipReason("no new recordings")
-    return dg.SensorResult(run_requests=[dg.RunRequest(partition_key=k) for k in new],
-                           dynamic_partitions_requests=[rig_partitions.build_add_request(new)])
+    have = context.instance.get_dynamic_partitions(rig_partitions.name)
+    new, modified, cursor = plan_rig_requests(folder, settings, have, context.cursor)
+    if not new and not modified:
+        return dg.SensorResult(skip_reason=dg.SkipReason("no new or modified recordings"), cursor=cursor)
+    return dg.SensorResult(run_requests=[dg.RunRequest(partition_key=k) for k in [*new, *modified]],
+                           dynamic_partitions_requests=[rig_partitions.build_add_request(new)] if new else [],
+                           cursor=cursor)
