@@ -301,8 +301,10 @@ def superposed_separation(base: Separation, pair: Pair, design: Design) -> Separ
         roll1, roll2 = np.where(side1, u, r), np.where(side1, r, u)
         return flank_deviation_m(p, design.pinion, roll1, face1) + flank_deviation_m(g, design.gear, roll2, face2)
 
+    g0 = np.where(np.isfinite(base.gap_m), base.gap_m, 0.0)   # pairs that cannot touch stay +inf below
+
     def total(u):
-        return base.gap_m + 0.5 * k * (u - u0) ** 2 + deviation(u)
+        return g0 + 0.5 * k * (u - u0) ** 2 + deviation(u)
 
     kinks = [lo, hi]
     for member, mod, own in ((p, design.pinion, side1), (g, design.gear, ~side1)):
