@@ -51,10 +51,10 @@ def materialised(tmp_path_factory):
     instance.add_dynamic_partitions("rig_recordings", keys)
     for k in keys:
         assert dg.materialize([rig.rig_recordings], partition_key=k, resources=res, instance=instance).success
-    assets = [geometry.experiment, geometry.tooth_geometry, contact.tca_ste, contact.tooth_compliance,
+    assets = [geometry.experiment, geometry.tooth_geometry, contact.tca, contact.tooth_compliance,
               contact.ltca_assets, dynamics.dynamic_response, dynamics.dynamic_summary, rig.rig_recordings,
               rig.rig_rms, rig.rig_speed_frequency_map, rig.test_vs_simulation, report.report]
-    selection = ["experiment", "tooth_geometry", "tca_ste", "tooth_compliance", "ltca", "ltca_lte",
+    selection = ["experiment", "tooth_geometry", "tca", "tooth_compliance", "ltca", "ltca_lte",
                  "ltca_load_distribution", "dynamic_response", "dynamic_summary", "rig_rms",
                  "rig_speed_frequency_map", "test_vs_simulation", "report"]
     result = dg.materialize(assets, selection=selection, resources=res, instance=instance)

@@ -34,7 +34,7 @@ __all__ = [
 
 ASSET = "report"
 #: assets whose stored PNGs (beside their Parquet) go into the report
-FIGURE_ASSETS = ("tooth_geometry", "tca_ste", "ltca_lte", "ltca", "objective_grid", "optimization_study",
+FIGURE_ASSETS = ("tooth_geometry", "tca", "ltca_lte", "ltca", "objective_grid", "optimization_study",
                  "pareto_front", "dynamic_summary", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation")
 #: summary tables the report reads (small)
 TABLE_ASSETS = ("ltca", "optimum_design", "dynamic_summary", "rig_rms", "test_vs_simulation", "pareto_front")

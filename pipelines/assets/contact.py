@@ -3,7 +3,8 @@
 import dagster as dg
 import pandas as pd
 
-from gear_core import ltca, ltca_figures, tca
+from gear_core import ltca, ltca_figures
+from gear_core import tca as unloaded
 from gear_core import store as gear_store
 from gear_core.compliance import ToothCompliance
 from gear_core.geometry import pair_from_experiment
@@ -20,17 +21,17 @@ GROUP = "contact"
     description="Unloaded TCA of every design under every assembly condition: static TE along the "
                 "line of action over one mesh cycle, from the 3D modified flanks (tca.separation).",
 )
-def tca_ste(context: dg.AssetExecutionContext, experiment: pd.DataFrame,
+def tca(context: dg.AssetExecutionContext, experiment: pd.DataFrame,
             experiment_file: ExperimentResource) -> dg.Output:
     exp = _experiment(experiment, experiment_file)
     pair = pair_from_experiment(exp)
-    grid = tca.mesh_grid(pair, exp.ltca.positions, exp.ltca.face_slices)
+    grid = unloaded.mesh_grid(pair, exp.ltca.positions, exp.ltca.face_slices)
     tables, meta = [], {}
     for dname, design in exp.designs.items():
         for cname, cond in exp.conditions.items():
-            sep = tca.separation(pair, design, cond, grid)
-            tables.append(tca.tca_table(sep, dname, cname))
-            summary = tca.tca_summary(sep)
+            sep = unloaded.separation(pair, design, cond, grid)
+            tables.append(unloaded.tca_table(sep, dname, cname))
+            summary = unloaded.tca_summary(sep)
             meta[f"ste_pp_um/{dname}/{cname}"] = summary["ste_pp_um"]
             meta[f"contact_centre_offset_mm/{dname}/{cname}"] = summary["contact_centre_offset_mm"]
             context.log.info(f"TCA {dname} / {cname}: STE p-p {summary['ste_pp_um']:.4f} um")

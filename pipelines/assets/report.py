@@ -24,7 +24,7 @@ from ..resources import ExperimentResource, StoreResource
 
 GROUP = "report"
 CODE_VERSION = "report-1"
-UPSTREAM = ("experiment", "tooth_geometry", "tca_ste", "ltca", "ltca_lte", "objective_grid",
+UPSTREAM = ("experiment", "tooth_geometry", "tca", "ltca", "ltca_lte", "objective_grid",
             "optimization_study", "pareto_front", "optimum_design", "dynamic_summary", "rig_rms",
             "rig_speed_frequency_map", "test_vs_simulation")
 
