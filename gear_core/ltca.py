@@ -57,12 +57,18 @@ class LoadedState:
     iterations: int
 
 
-def _solve_fixed_blocks(C, gap, active, total_load):
-    """Loads and approach for fixed compliance blocks and a fixed active set.
+def _solve_fixed_blocks(C, gap, active, total_load, coupling=None):
+    """Loads, approach and rim-coupling shifts for fixed blocks and a fixed active set.
 
-    C[b, k, n, n], gap[b, k, n], active[b, k, n] (bool), total_load[b]. Only blocks with an active
-    point are solved; inactive points get an identity row and zero right-hand side, so the
-    batched solve stays square.
+    C[b, k, n, n], gap[b, k, n], active[b, k, n] (bool), total_load[b]; coupling[b, k, k'] (m/N,
+    zero diagonal): the uniform deflection of pair k's contact line per newton on pair k' through
+    the gear bodies. With y_k = C_k^-1 1 and z_k = C_k^-1 g_k on the active points,
+
+        F_k = (d - u_k) y_k - z_k,   u = M T,   T_k = sum F_k,   sum_k T_k = F_n
+
+    gives (I + diag(Y) M) T = d Y - Z (Y, Z the sums of y, z), solved per position, and d from the
+    load balance. Only blocks with an active point are solved; inactive points get an identity
+    row and zero right-hand side, so the batched solve stays square.
     """
     used = active.any(axis=2)
     a = active[used].astype(float)
@@ -75,18 +81,28 @@ def _solve_fixed_blocks(C, gap, active, total_load):
     y = np.zeros(active.shape)
     z = np.zeros(active.shape)
     y[used], z[used] = sol[..., 0], sol[..., 1]
-    d = (total_load + z.sum(axis=(1, 2))) / y.sum(axis=(1, 2))
-    loads = d[:, None, None] * y - z
-    return loads, d
+    Y, Z = y.sum(axis=2), z.sum(axis=2)
+    if coupling is None:
+        d = (total_load + Z.sum(axis=1)) / Y.sum(axis=1)
+        u = np.zeros_like(Y)
+    else:
+        A = np.eye(Y.shape[1]) + Y[:, :, None] * coupling
+        pq = np.linalg.solve(A, np.stack([Y, Z], axis=-1))
+        d = (total_load + pq[..., 1].sum(axis=1)) / pq[..., 0].sum(axis=1)
+        u = np.einsum("bkl,bl->bk", coupling, d[:, None] * pq[..., 0] - pq[..., 1])
+    loads = (d[:, None] - u)[..., None] * y - z
+    return loads, d, u
 
 
 def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, band_m=0.5e-6,
-                         tol_m=1e-11, max_iter=60) -> LoadedState:
+                         tol_m=1e-11, max_iter=60, coupling_m_per_n=None) -> LoadedState:
     """Solve the LTCA contact problem at a batch of positions (module docstring).
 
     gap_m[b, k, n]: unloaded separations (+inf: cannot touch); bending_m_per_n[b, k, n, n]: tooth
     influence blocks; contact_fn(loads) -> (H[b, k, n, n], half_width[b, k, n]): load-dependent
-    local contact blocks; total_load_n: scalar or [b]. The first active set holds the points
+    local contact blocks; total_load_n: scalar or [b]; coupling_m_per_n[b, k, k']: optional
+    coupling of the tooth pairs through the gear bodies (see _solve_fixed_blocks). The first
+    active set holds the points
     within ``band_m`` (the expected approach) of the first contact; then points with negative
     load leave and points that would penetrate enter, the contact blocks following the loads.
     Converged when the active set is stable and the approach changes by less than ``tol_m``.
@@ -104,9 +120,9 @@ def solve_loaded_contact(gap_m, bending_m_per_n, contact_fn, total_load_n, band_
     H, half_width = contact_fn(loads)
     C = bending_m_per_n + H
     for it in range(1, max_iter + 1):
-        new_loads, d = _solve_fixed_blocks(C, g, active, total)
+        new_loads, d, u = _solve_fixed_blocks(C, g, active, total, coupling_m_per_n)
         negative = active & (new_loads < 0.0)
-        sep = g + np.einsum("bkij,bkj->bki", C, np.where(active, new_loads, 0.0)) - d[:, None, None]
+        sep = g + np.einsum("bkij,bkj->bki", C, np.where(active, new_loads, 0.0)) + u[..., None] - d[:, None, None]
         entering = finite & ~active & (sep < -1e-3 * tol_m)
         loads = np.where(active, np.maximum(new_loads, 0.0), 0.0)
         settled = not negative.any() and not entering.any()

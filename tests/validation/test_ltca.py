@@ -82,3 +82,31 @@ def test_pplte_converges_in_positions_and_slices():
     coarse, fine = results[(64, 30)], results[(128, 60)]
     rel = (coarse["pplte_um"] - fine["pplte_um"]).abs() / fine["pplte_um"]
     assert (rel < 0.01).all(), rel.to_dict()
+
+
+def test_rim_coupling_solve_matches_the_full_matrix_reference():
+    """Pair-to-pair coupling through the bodies (a uniform shift of pair k's contact line per
+    newton on pair k') solved in closed form per position equals the reference solver on the full
+    matrix blockdiag(C_k) + M_kk' 1 1^T."""
+    rng = np.random.default_rng(7)
+    n, pairs = 12, 2
+    z = np.linspace(-1, 1, n)
+    blocks = np.stack([2e-8 * np.exp(-np.abs(z[:, None] - z[None, :]) / 0.4) + 1e-8 * np.eye(n)
+                       for _ in range(pairs)])
+    gap = np.stack([2e-6 * z**2, 2e-6 * z**2 + 0.3e-6]) + 1e-8 * rng.random((pairs, n))
+    coupling = np.array([[0.0, 3e-9], [3e-9, 0.0]])
+    force = 40.0
+    full = np.zeros((pairs * n, pairs * n))
+    for k in range(pairs):
+        for m in range(pairs):
+            full[k * n:(k + 1) * n, m * n:(m + 1) * n] = blocks[k] if k == m else coupling[k, m]
+    loads_ref, approach_ref = contact.solve_contact_reference(full, gap.ravel(), force)
+    fast = ltca.solve_loaded_contact(gap[None], blocks[None],
+                                     lambda f: (np.zeros((1, pairs, n, n)), np.ones_like(f)), force,
+                                     coupling_m_per_n=coupling[None])
+    assert fast.lte_m[0] == pytest.approx(approach_ref, rel=1e-9)
+    assert np.abs(fast.loads_n[0].ravel() - loads_ref).max() < 1e-8 * force
+    # the coupling matters: without it the approach is smaller
+    free = ltca.solve_loaded_contact(gap[None], blocks[None],
+                                     lambda f: (np.zeros((1, pairs, n, n)), np.ones_like(f)), force)
+    assert free.lte_m[0] < fast.lte_m[0] - 1e-9
