@@ -66,7 +66,7 @@ def test_face_model_uniform_load_gives_per_width_deflection():
 def test_build_frame_round_trip(pair):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        tc = build_tooth_compliance(pair, E, NU, face_slices=12, roll_points=9)
+        tc = build_tooth_compliance(pair, E, NU, face_slices=12, roll_points=9, method="pe")
     df = tc.to_frame()
     back = ToothCompliance.from_frame(df)
     rolls = np.linspace(0.003, 0.006, 7)
@@ -75,3 +75,8 @@ def test_build_frame_round_trip(pair):
     assert tc.face_width_m == pytest.approx(4.07e-3)
     with pytest.raises(ValueError):
         ToothCompliance.from_frame(df.drop(columns=["roll_m"]))
+    with pytest.raises(ValueError):                 # no FE in the 'pe' build: no rim coupling
+        back.neighbour_coupling("pinion", rolls, +1)
+    # frames written before the rim coupling columns existed still load
+    old = ToothCompliance.from_frame(df.drop(columns=["q_neighbour_next_m2_per_n", "q_neighbour_prev_m2_per_n"]))
+    assert np.array_equal(old.interpolate("gear", rolls), tc.interpolate("gear", rolls))

@@ -38,6 +38,8 @@ class MemberCompliance:
     depth_m: np.ndarray         # (R,) flank-to-centre-line distance along the load line
     lever_arm_m: np.ndarray     # (R,) root circle to load line on the centre line
     B: np.ndarray               # (R, N, N) face influence (m/N)
+    neighbour_next: np.ndarray | None = None   # (R,) per-width rim coupling to the tooth at rho + p_b (m^2/N)
+    neighbour_prev: np.ndarray | None = None   # (R,) ... to the tooth at rho - p_b
 
 
 @dataclass
@@ -99,6 +101,41 @@ class ToothCompliance:
         h = np.asarray(self.depth(member, roll_m))[..., None] * np.ones(self.n_slices)
         return halfspace_depth_matrix(self.z_m, self.dz_m, h, self.youngs_modulus_pa, self.poisson_ratio)
 
+    def neighbour_coupling(self, member: str, roll_loaded_m, offset: int):
+        """Per-width rim coupling q_c (m^2/N) between neighbouring teeth of one member.
+
+        A normal load F (spread over the face L) on tooth k at roll rho (its contact point)
+        displaces the flank point of tooth k + offset at roll rho + offset p_b (the neighbour's
+        contact point on the same line of action) along its own load direction by q_c F / L.
+        Positive: the neighbour moves away from its mate as the loaded one does (the rim turns
+        under the loaded tooth), i.e. a positive cross compliance.
+
+        Measured with the 2D plane-strain FE of the whole gear (fe.py, bore clamped) at every roll
+        of the grid, at the flank point (just inside the flank, as for the FE 'surface' column):
+        load point to load point, so the table obeys Maxwell-Betti reciprocity,
+        coupling(+1, rho) = coupling(-1, rho + p_b) (tests/validation/test_compliance_rim.py).
+        Neighbour rolls outside the profile are clamped to it (such pairs are not in contact).
+        Linear in roll, clamped to the grid. Across the face the coupling is SMEARED UNIFORMLY
+        (:meth:`neighbour_matrix`): it passes through the rim, whose depth (3-8 modules here) and
+        the pitch distance between the two contact points are larger than the face widths of
+        interest, so its influence spreads over the whole face; the tooth's own face shape
+        (face.py) is a short-range effect of the loaded tooth. Only for methods 'fe' / 'pe_fe'.
+        """
+        if offset not in (+1, -1):
+            raise ComplianceError(f"offset must be +1 or -1, got {offset!r}")
+        mc, i0, t = self._weights(member, roll_loaded_m)
+        v = mc.neighbour_next if offset == +1 else mc.neighbour_prev
+        if v is None or not np.all(np.isfinite(v)):
+            raise ComplianceError(f"neighbour coupling needs the FE model: this compliance was built with "
+                                  f"method {self.method!r} (use 'pe_fe' or 'fe')")
+        return (1 - t) * v[i0] + t * v[i0 + 1]
+
+    def neighbour_matrix(self, member: str, roll_loaded_m, offset: int):
+        """Cross block (..., N, N) (m/N): deflection at slice i of the neighbour tooth k + offset
+        per unit load at slice j of tooth k, uniformly smeared: q_c / L for every (i, j)."""
+        q = np.asarray(self.neighbour_coupling(member, roll_loaded_m, offset))
+        return (q / self.face_width_m)[..., None, None] * np.ones((self.n_slices, self.n_slices))
+
     # -- tidy frame for the store ---------------------------------------------------------
     def to_frame(self) -> pd.DataFrame:
         """One row per (member, roll index, slice i, slice j) with influence_m_per_n, and the
@@ -118,6 +155,9 @@ class ToothCompliance:
             per_roll = mc.q.copy()
             per_roll["depth_m"] = mc.depth_m
             per_roll["lever_arm_m"] = mc.lever_arm_m
+            nan = np.full(r, np.nan)
+            per_roll["q_neighbour_next_m2_per_n"] = nan if mc.neighbour_next is None else mc.neighbour_next
+            per_roll["q_neighbour_prev_m2_per_n"] = nan if mc.neighbour_prev is None else mc.neighbour_prev
             per_roll = per_roll.rename(columns={c: f"q_{c}_m2_per_n" for c in _Q_COLUMNS})
             per_roll["roll_index"] = np.arange(r)
             frames.append(df.merge(per_roll, on="roll_index", how="left"))
@@ -148,26 +188,54 @@ class ToothCompliance:
             q = pd.DataFrame({"roll_m": per["roll_m"].to_numpy()})
             for c in _Q_COLUMNS:
                 q[c] = per[f"q_{c}_m2_per_n"].to_numpy()
+            nb = {k: (per[f"q_neighbour_{k}_m2_per_n"].to_numpy() if f"q_neighbour_{k}_m2_per_n" in per else None)
+                  for k in ("next", "prev")}
+            nb = {k: (None if v is None or not np.all(np.isfinite(v)) else v) for k, v in nb.items()}
             tc.members[str(name)] = MemberCompliance(
                 q["roll_m"].to_numpy(), q, per["depth_m"].to_numpy(), per["lever_arm_m"].to_numpy(),
-                g["influence_m_per_n"].to_numpy().reshape(r, n, n))
+                g["influence_m_per_n"].to_numpy().reshape(r, n, n), nb["next"], nb["prev"])
         return tc
 
 
+#: default compliance model of the LTCA (see build_tooth_compliance)
+DEFAULT_METHOD = "pe_fe"
+
+_FE_CACHE: dict = {}
+
+
+def _fe_table(mem: Member, youngs_modulus_pa, poisson_ratio, roll, plane, r_int):
+    """2D FE columns on a roll grid, memoised in-process per member / material / grid."""
+    key = (mem, float(youngs_modulus_pa), float(poisson_ratio), tuple(np.round(roll, 12)), plane, float(r_int))
+    if key not in _FE_CACHE:
+        from .fe import tooth_compliance_fe
+        _FE_CACHE[key] = tooth_compliance_fe(mem, youngs_modulus_pa, poisson_ratio, roll, plane=plane,
+                                             inner_radius_m=r_int)
+    return _FE_CACHE[key].copy()
+
+
 def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: float, face_slices: int,
-                           roll_points: int = 25, method: str = "pe", plane: str = "strain",
+                           roll_points: int = 25, method: str = DEFAULT_METHOD, plane: str = "strain",
                            inner_radius_m: dict | None = None) -> ToothCompliance:
     """Build the LTCA compliance of both members on the common contact face.
 
-    method: 'pe' (potential energy, :func:`tooth_compliance_pe`), 'fe' (2D FE,
-    :func:`gear_core.compliance.fe.tooth_compliance_fe`) or 'pe_fe' (PE with its components scaled
-    by the FE/PE ratio on the grid, smoothed). Reference for the LTCA: 'pe' (default): its single
-    pair stiffness is within 5 % of ISO 6336-1 c' and c_gamma_alpha for the paper pair, while the
-    2D FE is 15-30 % stiffer than PE and matches c'_th C_B (tests/validation/test_compliance_iso.py).
+    method: 'pe' (potential energy, :func:`tooth_compliance_pe`, Weber centre-line measure),
+    'fe' (2D FE of the whole gear, :func:`gear_core.compliance.fe.tooth_compliance_fe`) or
+    'pe_fe' (default; PE with its components scaled by the FE/PE ratio on the grid, smoothed by a
+    quadratic fit in roll). Why 'pe_fe': the beam (Castigliano) model with the Sainsot et al.
+    (2004) foundation is 10-18 % more compliant than the plane-strain FE of the same generated
+    tooth on the same clamped body (beam theory for a tooth whose height is 1.4 times its root
+    thickness, and the fitted foundation formula): tests/validation/test_compliance_pe_fe.py.
+    The FE is the 2D elasticity solution and is mesh converged (< 2 %), so it is the reference;
+    the PE gives the smooth roll dependence and the split into components. Single pair stiffness
+    vs ISO 6336-1 method B: tests/validation/test_compliance_iso.py (docs/validation/compliance.md).
+    Methods 'fe' and 'pe_fe' also tabulate the rim coupling between neighbouring teeth
+    (:meth:`ToothCompliance.neighbour_coupling`).
     Common face: width min(b1, b2), both centred on the same mid-face; N equal slices.
     """
     if face_slices < 1:
         raise ComplianceError(f"face_slices must be >= 1, got {face_slices}")
+    if method not in ("pe", "fe", "pe_fe"):
+        raise ComplianceError(f"method must be 'pe', 'fe' or 'pe_fe', got {method!r}")
     width = min(pair.pinion.face_width_m, pair.gear.face_width_m)
     tc = ToothCompliance(width, int(face_slices), float(youngs_modulus_pa), float(poisson_ratio), method)
     for name in MEMBERS:
@@ -176,9 +244,9 @@ def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: 
         roll = np.linspace(lo, hi, int(roll_points))
         r_int = (inner_radius_m or {}).get(name) or default_inner_radius_m(mem)
         q = tooth_compliance_pe(mem, youngs_modulus_pa, poisson_ratio, roll, plane=plane, inner_radius_m=r_int)
+        nb_next = nb_prev = None
         if method in ("fe", "pe_fe"):
-            from .fe import tooth_compliance_fe
-            fe = tooth_compliance_fe(mem, youngs_modulus_pa, poisson_ratio, roll, plane=plane, inner_radius_m=r_int)
+            fe = _fe_table(mem, youngs_modulus_pa, poisson_ratio, roll, plane, r_int)
             ratio = fe["total"].to_numpy() / q["total"].to_numpy()
             if method == "pe_fe":
                 # smooth the FE/PE ratio with a quadratic fit in roll (FE mesh noise)
@@ -186,9 +254,10 @@ def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: 
                 ratio = np.polyval(c, roll)
             for col in _Q_COLUMNS:
                 q[col] = q[col] * ratio
-        elif method != "pe":
-            raise ComplianceError(f"method must be 'pe', 'fe' or 'pe_fe', got {method!r}")
+            nb_next = fe["neighbour_next_surface"].to_numpy()
+            nb_prev = fe["neighbour_prev_surface"].to_numpy()
         B = face_influence_matrix(q["total"].to_numpy(), q["u_f_m"].to_numpy(), width, int(face_slices))
         qq = q[["roll_m", *_Q_COLUMNS]].reset_index(drop=True)
-        tc.members[name] = MemberCompliance(roll, qq, q["depth_m"].to_numpy(), q["u_f_m"].to_numpy(), B)
+        tc.members[name] = MemberCompliance(roll, qq, q["depth_m"].to_numpy(), q["u_f_m"].to_numpy(), B,
+                                            nb_next, nb_prev)
     return tc

@@ -31,8 +31,18 @@ line, S_f the tooth chord at the root circle, theta_f = its half angle, h_f = r_
 polynomial coefficients X* = A/theta_f^2 + B h_f^2 + C h_f/theta_f + D/theta_f + E h_f + F of
 REFERENCES.md (valid for h_f 1.4..7, theta_f 0.01..0.12 rad; a warning is issued outside).
 
-The deflection is that of the tooth centre line point on the load line: the local flattening
-between the flank and the centre line belongs to the contact term (gear_core.contact).
+The deflection is that of the tooth centre line point on the load line (Weber 1949; Cornell 1981,
+J. Mech. Des. 103:447): the local flattening between the flank and the centre line belongs to the
+contact term (gear_core.contact, depth_m). By Castigliano with a dummy load at that point y_c
+along f, whose moment (y_c - y) cos a_m equals the load's moment below y_c, the beam integrals
+run from y0 to min(y_c, y_F) (``measure="centre_line"``, default; ``"load_point"`` integrates to
+y_F as Yang & Lin do, which adds the beam segment between y_c and y_F, the material the contact
+term already covers: up to 8 % more compliance near the tip for the paper pair).
+
+Validation (tests/validation/test_compliance_pe_fe.py): against the plane-strain FE of the whole
+gear on the same clamped body this model is 10-18 % MORE compliant (FE/PE 0.82-0.90 pinion,
+0.87-0.89 gear): beam theory for a tooth whose height is about 1.4 times its root thickness and
+the fitted foundation formula. The LTCA therefore uses the FE-corrected 'pe_fe' (build.py).
 """
 
 from __future__ import annotations
@@ -61,9 +71,11 @@ class ComplianceError(ValueError):
 def default_inner_radius_m(member: Member) -> float:
     """Inner (clamped) radius of the gear body when no bore is given.
 
-    r_int = min(r_f - 3 m, r_f / 1.4): a rim of at least three modules, and at least the thick-body
-    end h_f = r_f / r_int = 1.4 of the Sainsot et al. (2004) fit, so that the same body is used by
-    the fillet-foundation formula and by the FE model.
+    r_int = min(r_f - 3 m, r_f / 1.4): a rim of at least three modules, and h_f = r_f / r_int at
+    least 1.4, the thin-body end of the Sainsot et al. (2004) fit (h_f 1.4..7; a larger h_f, i.e. a
+    smaller bore, gives a softer foundation), so that the same body, clamped at r_int, is used by
+    the fillet-foundation formula and by the FE model (fe.py, whole gear). Paper pair: h_f = 1.52
+    (pinion), 1.40 (gear).
     """
     return min(member.root_radius_m - 3.0 * member.module_m, member.root_radius_m / 1.4)
 
@@ -117,18 +129,21 @@ def _gauss(a, b, n):
     return 0.5 * (b - a) * gx + 0.5 * (b + a), 0.5 * (b - a) * gw
 
 
-def beam_compliance(y_flank, x_flank, y_start, x_f, y_f, a_m, e_eff, g, n_gauss=96):
+def beam_compliance(y_flank, x_flank, y_start, x_f, y_f, a_m, e_eff, g, n_gauss=96, y_load=None):
     """Castigliano integrals q_b, q_s, q_a (m^2/N) of the cantilever with half-width
     h(y) = interp(y; y_flank, x_flank) from y_start to the load height y_f (module docstring).
-    Gauss points graded (y = y0 + (y_f - y0) t^2) towards the root, where the fillet widens."""
+    Gauss points graded (y = y0 + (y_f - y0) t^2) towards the root, where the fillet widens.
+    y_load (default y_f): height of the load point when the integral ends below it (y_f = y_c,
+    the Weber centre-line measure); the moment arm is always that of the load."""
     out = {k: np.empty(np.size(y_f)) for k in ("bending", "shear", "axial")}
     t, w = _gauss(0.0, 1.0, n_gauss)
-    for i, (yf, xf, am) in enumerate(zip(np.atleast_1d(y_f), np.atleast_1d(x_f), np.atleast_1d(a_m))):
+    y_ld = np.atleast_1d(y_f if y_load is None else y_load)
+    for i, (yf, xf, am, yl) in enumerate(zip(np.atleast_1d(y_f), np.atleast_1d(x_f), np.atleast_1d(a_m), y_ld)):
         y = y_start + (yf - y_start) * t**2
         wy = w * 2 * t * (yf - y_start)
         h = np.interp(y, y_flank, x_flank)
         inertia, area = (2 * h) ** 3 / 12, 2 * h
-        arm = (yf - y) * np.cos(am) - xf * np.sin(am)
+        arm = (yl - y) * np.cos(am) - xf * np.sin(am)
         out["bending"][i] = np.sum(wy * arm**2 / (e_eff * inertia))
         out["shear"][i] = np.sum(wy * 1.2 * np.cos(am) ** 2 / (g * area))
         out["axial"][i] = np.sum(wy * np.sin(am) ** 2 / (e_eff * area))
@@ -150,7 +165,7 @@ def sainsot_foundation(member: Member, section: ToothSection, u_f, a_m, e_eff, i
 
 def tooth_compliance_pe(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
                         plane: str = "strain", inner_radius_m: float | None = None,
-                        n_gauss: int = 96) -> pd.DataFrame:
+                        n_gauss: int = 96, measure: str = "centre_line") -> pd.DataFrame:
     """Per-unit-face-width tooth compliance q(rho) (m^2/N) by the potential energy method.
 
     Deflection along the line of action of ONE tooth under a normal load F spread uniformly over
@@ -159,13 +174,21 @@ def tooth_compliance_pe(member: Member, youngs_modulus_pa: float, poisson_ratio:
     docstring for the equations and references.
     """
     roll = np.atleast_1d(np.asarray(roll_m, dtype=float))
+    if measure not in ("centre_line", "load_point"):
+        raise ComplianceError(f"measure must be 'centre_line' or 'load_point', got {measure!r}")
     if np.any(roll < 0) or np.any(roll > member.tip_roll_length_m * (1 + 1e-9)):
         raise ComplianceError(f"roll_m must lie between 0 and the tip roll length {member.tip_roll_length_m:.6g} m")
     e_eff, g = effective_moduli(youngs_modulus_pa, poisson_ratio, plane)
     r_int = default_inner_radius_m(member) if inner_radius_m is None else inner_radius_m
     sec = ToothSection(member)
     geo = load_geometry(member, roll)
-    out = beam_compliance(sec.y_flank, sec.x_flank, sec.y0, geo["x_f"], geo["y_f"], geo["a_m"], e_eff, g, n_gauss)
+    # Weber centre-line deflection: the beam integrals end at the centre-line point y_c of the load
+    # line (Castigliano with the dummy load there, see the module docstring); the tooth material
+    # between y_c and the flank belongs to the contact term (gear_core.contact, depth_m)
+    # (the mutual Castigliano integral of the load and the dummy load ends at the lower of the two)
+    y_end = np.minimum(geo["y_c"], geo["y_f"]) if measure == "centre_line" else geo["y_f"]
+    out = beam_compliance(sec.y_flank, sec.x_flank, sec.y0, geo["x_f"], y_end, geo["a_m"], e_eff, g, n_gauss,
+                          y_load=geo["y_f"])
     u_f = geo["y_c"] - member.root_radius_m
     found = sainsot_foundation(member, sec, u_f, geo["a_m"], e_eff, r_int)
     df = pd.DataFrame({"roll_m": roll, **out, "foundation": found})

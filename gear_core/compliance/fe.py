@@ -2,18 +2,22 @@
 
 Model
 -----
-* Domain: a sector of ``n_teeth`` (default 9) generated teeth (gear_core.geometry.tooth_outline:
-  involute + trochoid fillet + root circle) on a rim down to the inner radius r_int
-  (:func:`gear_core.compliance.energy.default_inner_radius_m`: min(r_f - 3 m, r_f / 1.4), the
-  same body as the Sainsot foundation term). The inner arc and the radial cuts of the sector
-  are clamped (as the paper's five-tooth model fixes its base). The load is on the middle tooth.
-  Sector sensitivity (paper pair, plane strain): 5 -> 9 teeth softens the loaded tooth by 5 %
-  (pinion) and up to 20 % near the gear root; free cuts are far too soft (the sector bends as a
-  whole). The rim coupling to the neighbouring teeth is reported in ``neighbour_*`` columns.
+* Domain (default ``body="ring"``): the WHOLE gear, all generated teeth
+  (gear_core.geometry.tooth_outline: involute + trochoid fillet + root circle) on the body down to
+  the inner radius r_int (:func:`gear_core.compliance.energy.default_inner_radius_m`, the same
+  body as the Sainsot foundation term), clamped on the inner circle only (rigid shaft seat), which
+  is the body of Sainsot, Velex & Duverger (2004). The load is on the tooth on +y.
+  ``body="sector"`` keeps the older model: ``n_teeth`` teeth with the radial cuts clamped too. The
+  clamped cuts over-stiffen the rim (paper gear, root of the active profile: 0.88 / 1.04 / 1.12
+  e-11 m^2/N for 5 / 9 / 13 teeth against 1.16 for the whole gear), so it is not the reference.
+  The rim coupling to the neighbouring teeth is reported in ``neighbour_*`` columns.
 * Mesh: a small mesher of our own: boundary points (fine on the loaded flank), interior points on
-  a triangular lattice in the tooth zone and on staggered rings in the rim (size growing towards
-  the bore), Delaunay triangulation (scipy), triangles kept when their centroid is inside the
-  polygon, every boundary segment checked to be a mesh edge, minimum angle reported.
+  triangular lattices (whole gear: lattices of spacing h 2^k where the local size calls for it,
+  the size growing towards the bore and away from the loaded tooth; sector: one lattice in the
+  tooth zone and staggered rings in the rim), Delaunay triangulation (scipy), triangles kept when
+  their centroid is inside the body, every boundary segment checked to be a mesh edge, minimum
+  angle reported. Convergence (whole gear): halving the element size changes q by < 1.5 % below
+  the tip (paper pair; 22k / 35k elements for the pinion / gear, 8 / 14 s).
 * Elements: quadratic triangles (ElementVector(ElementTriP2)), linear elasticity.
 * Plane strain by default: the contact face of the paper gear (4.07 mm) is 2.6 times the tooth
   thickness and 1.8 times the tooth height, so the middle of the face is closer to plane strain;
@@ -197,18 +201,177 @@ def mesh_sector(member: Member, n_teeth: int = 9, r_int: float | None = None, h_
     return SectorMesh(allp[used].T.copy(), remap[t].T.copy(), r_int, min_angle, bpts.T.copy())
 
 
+def _size_function(member: Member, h_t: float, h_fl: float, growth: float, grade: float = 0.8,
+                   h_far: float | None = None):
+    """Local element size: h_t in the tooth zone, h_fl on the loaded (right) flank of the tooth on
+    +y, growing by ``growth`` per unit depth below r_f - 0.3 m and by ``grade`` per pitch beyond
+    1.6 pitches from the loaded tooth (capped at h_far = 0.3 m, or the depth-graded size)."""
+    m = member.module_m
+    r_f = member.root_radius_m
+    r_zone = r_f - 0.3 * m
+    step = 2 * math.pi / member.teeth
+    h_far = 0.3 * m if h_far is None else h_far
+
+    def size(x, y):
+        r = np.hypot(x, y)
+        h = np.where(r >= r_zone, h_t, h_t + growth * (r_zone - r))
+        ang = np.arctan2(x, y)
+        p = np.abs(ang) / step
+        far = np.maximum(h, np.minimum(h * (1 + grade * np.maximum(p - 1.6, 0.0)), np.maximum(h_far, h)))
+        near = (ang > -0.2 * step / 2) & (ang < 1.2 * step / 2) & (r > r_f - 0.2 * m)
+        return np.where(near, np.minimum(far, h_fl), far)
+
+    return size
+
+
+def _graded_lattice(size, h0, x_range, y_range, inside):
+    """Triangular lattices of spacing h0 2^k, each kept where floor(log2(size / h0)) == k."""
+    pts = []
+    k = 0
+    x0, x1 = x_range
+    y0, y1 = y_range
+    while True:
+        hh = h0 * 2**k
+        # bounding box of the points of this level (coarse probe)
+        gx = np.linspace(x0, x1, 400)
+        gy = np.linspace(y0, y1, 400)
+        PX, PY = np.meshgrid(gx, gy)
+        lev = np.floor(np.log2(size(PX, PY) / h0) + 1e-9)
+        sel = (lev == k) & inside(PX, PY)
+        if not sel.any():
+            if np.all(lev[inside(PX, PY)] < k):
+                break
+            k += 1
+            continue
+        pad = 2 * hh + (x1 - x0) / 399
+        bx0, bx1 = PX[sel].min() - pad, PX[sel].max() + pad
+        by0, by1 = PY[sel].min() - pad, PY[sel].max() + pad
+        ly = np.arange(by0, by1, hh * math.sqrt(3) / 2)
+        lx = np.arange(bx0, bx1, hh)
+        X, Y = np.meshgrid(lx, ly)
+        X = X + (np.arange(ly.size)[:, None] % 2) * hh / 2
+        X, Y = X.ravel(), Y.ravel()
+        keep = (np.floor(np.log2(size(X, Y) / h0) + 1e-9) == k) & inside(X, Y)
+        pts.append(np.column_stack([X[keep], Y[keep]]))
+        k += 1
+    return np.concatenate(pts)
+
+
+def mesh_ring(member: Member, r_int: float | None = None, h_tooth: float | None = None,
+              h_flank: float | None = None, growth: float = 0.35, grade: float = 0.8) -> SectorMesh:
+    """Triangulate the WHOLE gear body: all teeth on the ring r_int..r_f (a hole of radius r_int,
+    the bore/shaft seat, clamped by :class:`ToothFE`). Loaded tooth on +y; the mesh is fine there
+    (h_tooth = 0.07 m, h_flank = 0.035 m on its right flank) and graded away from it."""
+    m = member.module_m
+    r_int = default_inner_radius_m(member) if r_int is None else r_int
+    h_t = 0.07 * m if h_tooth is None else h_tooth
+    h_fl = 0.035 * m if h_flank is None else h_flank
+    size = _size_function(member, h_t, h_fl, growth, grade)
+    xo, yo = (v[::-1] for v in tooth_outline(member, 400))      # right root space -> left
+    step = 2 * math.pi / member.teeth
+    xs, ys = [], []
+    for k in range(member.teeth):                                 # counterclockwise from +y
+        c, s = math.cos(k * step), math.sin(k * step)
+        xr, yr = c * xo - s * yo, s * xo + c * yo
+        xs.append(xr[1:] if k else xr)
+        ys.append(yr[1:] if k else yr)
+    ox, oy = np.concatenate(xs)[:-1], np.concatenate(ys)[:-1]
+    bx, by = _resample(np.append(ox, ox[0]), np.append(oy, oy[0]), size)
+    outer = np.column_stack([bx[:-1], by[:-1]])
+    aa = np.linspace(0.0, 2 * math.pi, 2000)
+    cx, cy = _resample(-r_int * np.sin(aa), r_int * np.cos(aa), size)   # clockwise (a hole)
+    inner = np.column_stack([cx[:-1], cy[:-1]])
+    poly = Path(np.vstack([outer, outer[:1]]))
+
+    def inside(x, y):
+        pp = np.column_stack([np.ravel(x), np.ravel(y)])
+        ok = poly.contains_points(pp) & (np.hypot(pp[:, 0], pp[:, 1]) > r_int)
+        return ok.reshape(np.shape(x))
+
+    ra = member.tip_radius_m
+    interior = _graded_lattice(size, h_fl, (-ra, ra), (-ra, ra), inside)
+    loops = [outer, inner]
+    for _ in range(8):
+        bpts = np.concatenate(loops)
+        segs = []
+        off = 0
+        for lp in loops:
+            n = lp.shape[0]
+            i = np.arange(n)
+            segs.append(np.column_stack([off + i, off + (i + 1) % n]))
+            off += n
+        segs = np.concatenate(segs)
+        a, b = bpts[segs[:, 0]], bpts[segs[:, 1]]
+        dense = np.concatenate([a + f * (b - a) for f in np.linspace(0, 1, 6, endpoint=False)])
+        d, _ = cKDTree(dense).query(interior)
+        keep = d > 0.55 * size(interior[:, 0], interior[:, 1])
+        allp = np.concatenate([bpts, interior[keep]])
+        t = Delaunay(allp).simplices
+        cen = allp[t].mean(axis=1)
+        t = t[inside(cen[:, 0], cen[:, 1])]
+        v = allp[t]
+        e = np.stack([np.linalg.norm(v[:, (k + 1) % 3] - v[:, k], axis=1) for k in range(3)])
+        ar = 0.5 * np.abs((v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1]))
+        nb = bpts.shape[0]
+        t = t[~((ar < 0.05 * e.max(axis=0) ** 2) & np.all(t < nb, axis=1))]
+        edges = {(min(i, j), max(i, j)) for a_, b_ in ((0, 1), (1, 2), (2, 0)) for i, j in zip(t[:, a_], t[:, b_])}
+        missing = np.array([(min(i, j), max(i, j)) not in edges for i, j in segs])
+        if not missing.any():
+            break
+        new, off = [], 0
+        for lp in loops:
+            n = lp.shape[0]
+            mis = np.nonzero(missing[off:off + n])[0]
+            off += n
+            if mis.size:
+                mids = 0.5 * (lp[mis] + lp[(mis + 1) % n])
+                lp = np.insert(lp, mis + 1, mids, axis=0)
+            new.append(lp)
+        loops = new
+    else:
+        raise MeshError(f"mesh_ring: {int(missing.sum())} boundary segments not recovered by the triangulation")
+    return _finish_mesh(allp, t, r_int, outer, min_angle_deg=3.0)
+
+
+def _finish_mesh(allp, t, r_int, boundary, min_angle_deg: float = 5.0) -> SectorMesh:
+    """Orient the triangles counterclockwise, check the minimum angle, drop unused points."""
+    v = allp[t]
+    area = 0.5 * ((v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1]))
+    t = np.where(area[:, None] < 0, t[:, [0, 2, 1]], t)
+    v = allp[t]
+    ang = []
+    for k in range(3):
+        e1 = v[:, (k + 1) % 3] - v[:, k]
+        e2 = v[:, (k + 2) % 3] - v[:, k]
+        cosang = np.sum(e1 * e2, axis=1) / (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1))
+        ang.append(np.degrees(np.arccos(np.clip(cosang, -1, 1))))
+    min_angle = float(np.min(ang))
+    if min_angle < min_angle_deg:
+        raise MeshError(f"mesh: minimum angle {min_angle:.1f} deg is too small")
+    used = np.unique(t)
+    remap = -np.ones(allp.shape[0], dtype=int)
+    remap[used] = np.arange(used.size)
+    return SectorMesh(allp[used].T.copy(), remap[t].T.copy(), r_int, min_angle, np.asarray(boundary).T.copy())
+
+
 class ToothFE:
     """Assembled and factorised 2D FE model of one member (reused for all roll lengths)."""
 
     def __init__(self, member: Member, youngs_modulus_pa: float, poisson_ratio: float, plane: str = "strain",
-                 inner_radius_m: float | None = None, n_teeth: int = 9, **mesh_kw):
+                 inner_radius_m: float | None = None, n_teeth: int = 9, body: str = "ring", **mesh_kw):
         from scipy.sparse.linalg import splu
         from skfem import Basis, ElementTriP2, ElementVector, MeshTri, asm, condense
         from skfem.models.elasticity import lame_parameters, linear_elasticity
 
         self.member, self.plane, self.n_teeth = member, plane, n_teeth
         effective_moduli(youngs_modulus_pa, poisson_ratio, plane)   # validates plane
-        sm = mesh_sector(member, n_teeth, inner_radius_m, **mesh_kw)
+        if body not in ("ring", "sector"):
+            raise ComplianceError(f"body must be 'ring' or 'sector', got {body!r}")
+        self.body = body
+        if body == "ring":
+            sm = mesh_ring(member, inner_radius_m, **mesh_kw)
+        else:
+            sm = mesh_sector(member, n_teeth, inner_radius_m, **mesh_kw)
         self.sector = sm
         mesh = MeshTri(sm.p, sm.t)
         self.mesh = mesh
@@ -225,6 +388,8 @@ class ToothFE:
         fr, fa = np.hypot(*fm), np.arctan2(fm[0], fm[1])
         half = 0.5 * n_teeth * 2 * math.pi / member.teeth
         on_cut = (np.abs(np.abs(fa) - half) < 1e-6) & (fr < member.root_radius_m * (1 - 1e-6))
+        if body == "ring":
+            on_cut = np.zeros_like(on_cut)
         fixed_facets = bf[(fr < sm.r_int * (1 + 1e-7)) | on_cut]
         self.D = basis.get_dofs(fixed_facets).all()
         if self.D.size == 0:
@@ -270,7 +435,7 @@ class ToothFE:
 
 def tooth_compliance_fe(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
                         plane: str = "strain", inner_radius_m: float | None = None, n_teeth: int = 9,
-                        model: ToothFE | None = None, return_model: bool = False, **mesh_kw):
+                        model: ToothFE | None = None, return_model: bool = False, body: str = "ring", **mesh_kw):
     """Per-width tooth compliance q(rho) (m^2/N) from the 2D FE model (module docstring).
 
     Columns: roll_m, total (centre-line deflection along the load per unit load per unit width),
@@ -279,7 +444,19 @@ def tooth_compliance_fe(member: Member, youngs_modulus_pa: float, poisson_ratio:
     point at the same roll length along its own load direction, same units: the rim coupling).
     """
     roll = np.atleast_1d(np.asarray(roll_m, dtype=float))
-    fe = model or ToothFE(member, youngs_modulus_pa, poisson_ratio, plane, inner_radius_m, n_teeth, **mesh_kw)
+    nb_rolls = {}
+    nb_angle = {}
+    step = 2 * math.pi / member.teeth
+    lo_n, hi_n = max(member.form_roll_length_m, 1e-3 * member.module_m), member.tip_roll_length_m
+    for off in (+1, -1):
+        rn = np.clip(roll + off * member.base_pitch_m, lo_n, hi_n)
+        nb_rolls[off] = rn
+        # rotation that brings the neighbour's load direction at rho +- p_b onto that of the
+        # loaded tooth at rho (the two contact points lie on one line of action)
+        a0 = load_geometry(member, roll)["a_m"]
+        a1 = load_geometry(member, np.clip(roll + off * member.base_pitch_m, 0.0, hi_n))["a_m"]
+        nb_angle[off] = float(step * np.sign(np.median(a0 - a1)))
+    fe = model or ToothFE(member, youngs_modulus_pa, poisson_ratio, plane, inner_radius_m, n_teeth, body, **mesh_kw)
     geo = load_geometry(member, roll)
     s = 0.06 * member.module_m
     step = 2 * math.pi / member.teeth
@@ -297,10 +474,26 @@ def tooth_compliance_fe(member: Member, youngs_modulus_pa: float, poisson_ratio:
             pts_x.append(c * 0.0 - sn * geo["y_c"][i])
             pts_y.append(sn * 0.0 + c * geo["y_c"][i])
             dirs.append((c * fx - sn * fy, sn * fx + c * fy))
+        names = []
+        for off, label in ((+1, "next"), (-1, "prev")):   # neighbour contact points at rho +- p_b
+            gn = load_geometry(member, nb_rolls[off][i:i + 1])
+            c, sn = math.cos(nb_angle[off]), math.sin(nb_angle[off])
+            d = (c * gn["fx"][0] - sn * gn["fy"][0], sn * gn["fx"][0] + c * gn["fy"][0])
+            xin = gn["x_f"][0] + 0.05 * gn["depth"][0] * gn["fx"][0]
+            yin = gn["y_f"][0] + 0.05 * gn["depth"][0] * gn["fy"][0]
+            for px_, py_, nm in ((0.0, gn["y_c"][0], f"neighbour_{label}"), (xin, yin, f"neighbour_{label}_surface")):
+                pts_x.append(c * px_ - sn * py_)
+                pts_y.append(sn * px_ + c * py_)
+                dirs.append(d)
+                names.append(nm)
         uu = fe.probe(u, np.array(pts_x), np.array(pts_y))
         vals = [uu[0, j] * dirs[j][0] + uu[1, j] * dirs[j][1] for j in range(len(dirs))]
-        rows.append({"roll_m": rho, "total": vals[0], "surface": vals[1], "depth_m": geo["depth"][i],
-                     "neighbour_same_roll_right": vals[2], "neighbour_same_roll_left": vals[3]})
+        row = {"roll_m": rho, "total": vals[0], "surface": vals[1], "depth_m": geo["depth"][i],
+               "neighbour_same_roll_right": vals[2], "neighbour_same_roll_left": vals[3]}
+        row.update({nm: v for nm, v in zip(names, vals[4:])})
+        row["neighbour_next_roll_m"] = nb_rolls[+1][i]
+        row["neighbour_prev_roll_m"] = nb_rolls[-1][i]
+        rows.append(row)
     df = pd.DataFrame(rows)
     df.attrs["n_elements"] = fe.mesh.t.shape[1]
     df.attrs["min_angle_deg"] = fe.sector.min_angle_deg

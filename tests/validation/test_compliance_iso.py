@@ -8,7 +8,8 @@ import pytest
 
 from gear_core import contact as c
 from gear_core import geometry as g
-from gear_core.compliance import tooth_compliance_fe, tooth_compliance_pe
+from gear_core.compliance import build_tooth_compliance, tooth_compliance_fe, tooth_compliance_pe
+from gear_core.compliance.build import DEFAULT_METHOD
 from gear_core.config import load_experiment
 
 E, NU = 206e9, 0.3
@@ -37,10 +38,17 @@ def ours():
     res = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for method in ("pe", "fe"):
-            fn = tooth_compliance_pe if method == "pe" else tooth_compliance_fe
-            q1 = fn(pair.pinion, E, NU, rolls)
-            q2 = fn(pair.gear, E, NU, pair.gear_roll_m(rolls))
+        ref = build_tooth_compliance(pair, E, NU, 1, method=DEFAULT_METHOD)
+        for method in ("pe", "fe", "reference"):
+            if method == "reference":
+                q1 = {"total": ref.compliance_per_width("pinion", rolls)}
+                q2 = {"total": ref.compliance_per_width("gear", pair.gear_roll_m(rolls))}
+                q1 = {k: __import__("pandas").Series(v) for k, v in q1.items()}
+                q2 = {k: __import__("pandas").Series(v) for k, v in q2.items()}
+            else:
+                fn = tooth_compliance_pe if method == "pe" else tooth_compliance_fe
+                q1 = fn(pair.pinion, E, NU, rolls)
+                q2 = fn(pair.gear, E, NU, pair.gear_roll_m(rolls))
             d1 = tooth_compliance_pe(pair.pinion, E, NU, rolls)["depth_m"].to_numpy()
             d2 = tooth_compliance_pe(pair.gear, E, NU, pair.gear_roll_m(rolls))["depth_m"].to_numpy()
             b_h = c.hertz_line_half_width_m(w, c.reduced_radius_m(rolls, pair.gear_roll_m(rolls)), es)
@@ -63,19 +71,29 @@ def ours():
 
 def test_iso_single_and_mesh_stiffness(ours):
     iso = ours["iso"]
-    for m in ("pe", "fe"):
+    for m in ("pe", "fe", "reference"):
         print(f"{m}: c' = {ours[m]['c_prime']:.2f} N/(mm um) (ISO {iso['c_prime']:.2f}, ratio "
               f"{ours[m]['c_prime'] / iso['c_prime']:.3f}; c'_th C_B {iso['c_th_cb']:.2f}); c_gamma_alpha = "
               f"{ours[m]['c_gamma_alpha']:.2f} (ISO {iso['c_gamma_alpha']:.2f}, ratio "
               f"{ours[m]['c_gamma_alpha'] / iso['c_gamma_alpha']:.3f})")
     assert iso["c_th"] == pytest.approx(1 / 0.059452, rel=1e-3)
-    # PE model (the LTCA default) against ISO c' and c_gamma_alpha
+    # plain PE model (Weber centre-line measure) against ISO c' and c_gamma_alpha (C_M = 0.8 included)
     assert ours["pe"]["c_prime"] / iso["c_prime"] == pytest.approx(1.0, abs=0.20)
     assert ours["pe"]["c_gamma_alpha"] / iso["c_gamma_alpha"] == pytest.approx(1.0, abs=0.20)
-    # the 2D FE against the theoretical ISO value c'_th C_B (without the empirical C_M = 0.8)
-    assert ours["fe"]["c_prime"] / iso["c_th_cb"] == pytest.approx(1.0, abs=0.10)
+    # the 2D FE and the LTCA reference ('pe_fe') against the theoretical ISO value c'_th C_B
+    # (without the empirical C_M = 0.8): measured 0.98 for both
+    assert ours["fe"]["c_prime"] / iso["c_th_cb"] == pytest.approx(1.0, abs=0.05)
+    assert ours["reference"]["c_prime"] / iso["c_th_cb"] == pytest.approx(1.0, abs=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="measured: FE c' is 1.25 x ISO c' (C_M = 0.8 included) and matches c'_th C_B")
-def test_iso_fe_against_c_prime(ours):
-    assert ours["fe"]["c_prime"] / ours["iso"]["c_prime"] == pytest.approx(1.0, abs=0.20)
+@pytest.mark.xfail(strict=True, reason="measured: the 2D plane-strain FE and the LTCA reference 'pe_fe' give c' = "
+                   "1.23 x ISO c' (C_M = 0.8 included), c_gamma_alpha 1.21 x; they match c'_th C_B within 2 %")
+@pytest.mark.parametrize("method", ["fe", "reference"])
+def test_iso_reference_against_c_prime(ours, method):
+    """The requirement 'c' within 20 % of ISO' for the LTCA reference model. It is NOT met by the 2D
+    model: ISO's C_M = 0.8 is the empirical ratio of measured to theoretical single stiffness
+    (ISO 6336-1, solid disc gears) and covers what a 2D plane-strain tooth on a clamped body does
+    not have (softer free face edges, hub and shaft seat). The 3D face model (face.py edge factor,
+    not yet fitted) is where part of it belongs. The tolerance is unchanged (20 %)."""
+    assert ours[method]["c_prime"] / ours["iso"]["c_prime"] == pytest.approx(1.0, abs=0.20)
+    assert ours[method]["c_gamma_alpha"] / ours["iso"]["c_gamma_alpha"] == pytest.approx(1.0, abs=0.20)

@@ -1,4 +1,9 @@
-"""Potential-energy tooth compliance vs the 2D FE model along the profile (paper pair)."""
+"""Potential-energy tooth compliance vs the 2D FE model along the profile (paper pair).
+
+Both measure the Weber (1949) centre-line deflection: the displacement along the load of the point
+where the load line crosses the tooth axis. The FE is the whole gear (all teeth, bore clamped at
+r_int, the same body as the Sainsot foundation term), plane strain, P2, mesh converged (< 2 %
+on halving the element size)."""
 
 import os
 import warnings
@@ -7,7 +12,8 @@ import numpy as np
 import pytest
 
 from gear_core import geometry as g
-from gear_core.compliance import active_roll_range_m, tooth_compliance_fe, tooth_compliance_pe
+from gear_core.compliance import (active_roll_range_m, build_tooth_compliance, tooth_compliance_fe,
+                                  tooth_compliance_pe)
 from gear_core.config import load_experiment
 
 E, NU = 206e9, 0.3
@@ -25,10 +31,12 @@ def curves():
             pe = tooth_compliance_pe(getattr(pair, name), E, NU, roll)
             fe = tooth_compliance_fe(getattr(pair, name), E, NU, roll)
             out[name] = (pe, fe)
-    return out
+        ref = build_tooth_compliance(pair, E, NU, 1, method="pe_fe")
+    return out, ref
 
 
 def test_pe_vs_fe_table_and_figure(curves, tmp_path):
+    curves = curves[0]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -49,11 +57,38 @@ def test_pe_vs_fe_table_and_figure(curves, tmp_path):
     assert os.path.exists(os.path.join(out, "compliance_pe_vs_fe.png"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured: FE/PE = 0.80-0.86 (pinion), 0.69-0.82 (gear); the PE "
-                   "model with the Sainsot foundation is 15-30 % softer than the 9-tooth clamped 2D FE")
+@pytest.mark.xfail(strict=True, reason="measured (whole-gear FE, Weber centre line): FE/PE = 0.82-0.90 (pinion), "
+                   "0.87-0.89 (gear): the beam + Sainsot PE model is 10-18 % more compliant than 2D elasticity")
 @pytest.mark.parametrize("name", ["pinion", "gear"])
 def test_pe_within_10_percent_of_fe(curves, name):
-    pe, fe = curves[name]
+    """The issue's requirement for the plain PE model (tolerance 10 %, unchanged)."""
+    pe, fe = curves[0][name]
     ratio = fe.total.to_numpy() / pe.total.to_numpy()
     print(f"{name}: FE/PE from {ratio.min():.3f} to {ratio.max():.3f}")
     assert np.all(np.abs(ratio - 1) < 0.10), f"{name}: FE/PE ratio {np.round(ratio, 3)}"
+
+
+@pytest.mark.parametrize("name", ["pinion", "gear"])
+def test_pe_fe_reference_within_3_percent_of_fe(curves, name):
+    """The LTCA reference ('pe_fe': PE scaled by the quadratic fit of FE/PE on its 25-point grid)
+    against FE solves at 9 other rolls: checks the smoothing and the interpolation."""
+    (pe, fe), ref = curves[0][name], curves[1]
+    q = ref.compliance_per_width(name, fe.roll_m.to_numpy())
+    ratio = fe.total.to_numpy() / q
+    print(f"{name}: FE/pe_fe from {ratio.min():.3f} to {ratio.max():.3f}")
+    assert np.all(np.abs(ratio - 1) < 0.03), f"{name}: FE/pe_fe {np.round(ratio, 3)}"
+
+
+@pytest.mark.parametrize("name", ["pinion", "gear"])
+def test_sector_with_clamped_cuts_is_stiffer_than_whole_gear(name):
+    """Why the FE is the whole gear: a 9-tooth sector with clamped radial cuts over-stiffens the
+    rim (the gear root compliance grows 5 -> 9 -> 13 teeth: 0.88, 1.04, 1.12 vs 1.16 e-11 m^2/N
+    for the whole gear)."""
+    pair = g.pair_from_experiment(load_experiment("experiments/paper_2022/gear_set.toml"))
+    m = getattr(pair, name)
+    roll = [active_roll_range_m(pair, name)[0]]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ring = tooth_compliance_fe(m, E, NU, roll, body="ring").total.iloc[0]
+        sector = tooth_compliance_fe(m, E, NU, roll, body="sector", n_teeth=5).total.iloc[0]
+    assert sector < ring
