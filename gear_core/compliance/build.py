@@ -48,7 +48,8 @@ class ToothCompliance:
 
     LTCA use: C = B_pinion(rho1) + B_gear(rho2) + H(b) - D_pinion - D_gear, with H from
     gear_core.contact.boussinesq_strip_matrix and D = :meth:`depth_matrix` (the half-space part
-    below the tooth centre line, which the tooth compliance already contains).
+    below the tooth centre line, which the tooth compliance already contains). Between the pairs
+    k and k +- 1 of one member the rim adds the cross blocks :meth:`neighbour_matrix`.
     """
 
     face_width_m: float
