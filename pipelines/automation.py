@@ -31,11 +31,17 @@ DYNAMICS_CRON = "0 2 * * *"
 OPTIMISATION_CRON = "0 3 * * 0"
 
 
-def eager_or_code_changed() -> dg.AutomationCondition:
-    """``eager()`` whose trigger also fires once when the asset's code version changes."""
-    return AC.eager().replace(
-        "newly_missing", AC.newly_missing() | AC.code_version_changed()
-    ).with_label("eager_or_code_version_changed")
+def eager_or_code_changed(soft_deps=()) -> dg.AutomationCondition:
+    """``eager()`` whose trigger also fires once when the asset's code version changes.
+
+    ``soft_deps``: upstream assets the asset reads when present (e.g. ltca analyses the
+    optimiser's design once it exists); their being missing does not hold the asset back, and
+    their update still triggers it.
+    """
+    cond = AC.eager().replace("newly_missing", AC.newly_missing() | AC.code_version_changed())
+    if soft_deps:
+        cond = cond.replace("any_deps_missing", AC.any_deps_missing().ignore(dg.AssetSelection.assets(*soft_deps)))
+    return cond.with_label("eager_or_code_version_changed")
 
 
 def scheduled(cron: str) -> dg.AutomationCondition:
@@ -43,11 +49,15 @@ def scheduled(cron: str) -> dg.AutomationCondition:
 
 
 EAGER = (
-    "experiment", "tooth_geometry", "tooth_surfaces", "tca_ste", "tooth_compliance",
+    "experiment", "tooth_geometry", "tooth_surfaces", "tca", "tooth_compliance",
     "ltca", "ltca_lte", "ltca_load_distribution",
     "rig_rms", "rig_speed_frequency_map", "test_vs_simulation",
     "optimum_design", "report",
 )
+#: optional upstreams: read from the store when computed, never awaited
+SOFT_DEPS = {
+    "ltca": ("optimum_design",), "ltca_lte": ("optimum_design",), "ltca_load_distribution": ("optimum_design",),
+}
 SCHEDULED = {
     "dynamic_response": DYNAMICS_CRON,
     "dynamic_summary": DYNAMICS_CRON,
@@ -63,7 +73,7 @@ MANUAL = ("rig_recordings",)
 def policy_condition(key: dg.AssetKey) -> dg.AutomationCondition | None:
     name = key.to_user_string()
     if name in EAGER:
-        return eager_or_code_changed()
+        return eager_or_code_changed(SOFT_DEPS.get(name, ()))
     if name in SCHEDULED:
         return scheduled(SCHEDULED[name])
     return None
