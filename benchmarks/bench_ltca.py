@@ -5,7 +5,8 @@ under 60 s. Measures ``ContactModel.evaluate`` (the optimiser's path: superposed
 conditions and positions solved as one batch) against a plain reference implementation of the
 same solve in the same process: position by position, the full compliance matrix of the pairs
 that can touch, ``contact.solve_contact_reference`` (one point in or out of the active set at a
-time), and a fixed-point loop on the load-dependent half-space term. Prints one JSON line.
+time), the rim coupling between the pairs as full cross blocks, and a fixed-point loop on the
+load-dependent half-space term. Prints one JSON line.
 """
 
 from __future__ import annotations
@@ -38,8 +39,10 @@ def reference_pplte(model: ltca.ContactModel, design, conditions) -> dict:
             first = np.nanmin(np.where(np.isfinite(sep.gap_m[p]), sep.gap_m[p], np.nan))
             pairs = [k for k in range(sep.gap_m.shape[1])
                      if np.isfinite(sep.gap_m[p, k]).all() and sep.gap_m[p, k].min() - first < 5e-6]
-            bending, radius = model._blocks(sep.gap_m[p:p + 1, pairs], sep.pinion_roll_m[p:p + 1, pairs],
-                                            sep.gear_roll_m[p:p + 1, pairs], sep.corner[p:p + 1, pairs])
+            offsets = model.grid.pair_offset[pairs][None, :]
+            bending, radius, coupling = model._blocks(sep.gap_m[p:p + 1, pairs], sep.pinion_roll_m[p:p + 1, pairs],
+                                                      sep.gear_roll_m[p:p + 1, pairs], sep.corner[p:p + 1, pairs],
+                                                      offsets=offsets)
             fn = model._contact_fn(radius)
             n = sep.gap_m.shape[2]
             gap = np.concatenate([sep.gap_m[p, k] for k in pairs])
@@ -49,7 +52,9 @@ def reference_pplte(model: ltca.ContactModel, design, conditions) -> dict:
                 H, _ = fn(loads)
                 C = np.zeros((n * len(pairs),) * 2)
                 for a in range(len(pairs)):
-                    C[a * n:(a + 1) * n, a * n:(a + 1) * n] = bending[0, a] + H[0, a]
+                    for b in range(len(pairs)):
+                        C[a * n:(a + 1) * n, b * n:(b + 1) * n] = (bending[0, a] + H[0, a] if a == b
+                                                                   else coupling[0, a, b])
                 flat, approach = contact.solve_contact_reference(C, gap, model.force_n)
                 loads = flat.reshape(1, len(pairs), n)
                 if abs(approach - approach_old) < 1e-11:

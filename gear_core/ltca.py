@@ -7,11 +7,12 @@ At every mesh position the contact problem along the candidate contact lines is 
 
 with F the load of each face slice of each tooth pair (N), g the unloaded separation from the TCA
 (m, along the line of action), d the loaded transmission error (rigid approach, m), s the loaded
-separation. C is block diagonal over tooth pairs: the tooth bending/shear/foundation influence of
-both teeth across the face (``compliance``) plus the local contact influence of the elastic
-half-space (``contact.boussinesq_strip_matrix``), which depends on the Hertz half-widths and so on
-the loads: the solve iterates on it. Tooth pairs are independent bodies in this model; the coupling
-of neighbouring teeth through the rim is quantified in ``compliance`` and small for solid blanks.
+separation. C is, per tooth pair, the tooth bending/shear/foundation influence of both teeth across the
+face (``compliance``) plus the local contact influence of the elastic half-space
+(``contact.boussinesq_strip_matrix``), which depends on the Hertz half-widths and so on the loads:
+the solve iterates on it. Neighbouring pairs are coupled through the gear bodies (a load on one
+tooth turns the rim under its neighbours: ``ToothCompliance.neighbour_coupling``, up to half the
+tooth's own compliance near the root of the paper's gear), smeared across the face.
 
 Each block is solved by an active set (points with positive load); with the blocks fixed the
 approach follows in closed form from the load balance,
@@ -235,9 +236,10 @@ class ContactModel:
         t = (x - i0)[..., None, None]
         return (1 - t) * blocks[i0] + t * blocks[i0 + 1]
 
-    def _blocks(self, gap, roll1, roll2, corner, slices=None):
-        """Structural blocks of both teeth at each pair's mean contact roll, and the radius of
-        relative curvature at every point (a rounded tip edge at a corner contact). With
+    def _blocks(self, gap, roll1, roll2, corner, slices=None, offsets=None):
+        """Structural blocks of both teeth at each pair's mean contact roll, the radius of
+        relative curvature at every point (a rounded tip edge at a corner contact), and the rim
+        coupling between the pairs (``_rim_coupling``, with the pairs' ``offsets`` [b, w]). With
         ``slices`` [b, w, m] the arrays are packed and the blocks are taken at those slices."""
         finite = np.isfinite(gap)
         count = np.maximum(finite.sum(axis=2), 1)
@@ -253,7 +255,29 @@ class ContactModel:
         r1, r2 = np.maximum(roll1, 1e-6), np.maximum(roll2, 1e-6)
         radius = r1 * r2 / (r1 + r2)
         edge = TIP_EDGE_RADIUS_COEF * self.pair.pinion.module_m
-        return bending, np.where(corner, np.minimum(radius, edge), radius)
+        coupling = None if offsets is None else self._rim_coupling(mean1, mean2, offsets)
+        return bending, np.where(corner, np.minimum(radius, edge), radius), coupling
+
+    def _rim_coupling(self, roll1, roll2, offsets):
+        """M[b, w, v] (m/N): uniform deflection of pair w's contact line per newton on pair v
+        through the gear bodies (``ToothCompliance.neighbour_coupling``, both members), for
+        neighbouring pairs. Pair v's pinion tooth is (o_w - o_v) teeth from pair w's along the
+        line of action, its gear tooth the other way. None when the compliance has no rim model."""
+        from .compliance import ComplianceError
+
+        steps = offsets[:, :, None] - offsets[:, None, :]          # [b, w, v]
+        M = np.zeros(steps.shape)
+        try:
+            for step in (+1, -1):
+                near = steps == step
+                if not near.any():
+                    continue
+                q = (self.compliance.neighbour_coupling("pinion", np.broadcast_to(roll1[:, None, :], steps.shape), step)
+                     + self.compliance.neighbour_coupling("gear", np.broadcast_to(roll2[:, None, :], steps.shape), -step))
+                M = np.where(near, q / self.compliance.face_width_m, M)
+        except ComplianceError:
+            return None
+        return M
 
     def _estimates(self):
         """Approach of one pair at mid-path carrying the whole load evenly over the face
@@ -311,8 +335,10 @@ class ContactModel:
         for cutoff in (3 * single + 1e-6, np.inf):
             pruned, packed, order, slices = pack_pairs(gap, cutoff)
             sub = lambda a: np.take_along_axis(a[rows, order], slices, axis=2)   # noqa: E731
-            bending, radius = self._blocks(packed, sub(roll1), sub(roll2), sub(corner), slices)
-            st = solve_loaded_contact(packed, bending, self._contact_fn(radius, slices), force_n, band_m=single)
+            bending, radius, coupling = self._blocks(packed, sub(roll1), sub(roll2), sub(corner), slices,
+                                                     self.grid.pair_offset[order])
+            st = solve_loaded_contact(packed, bending, self._contact_fn(radius, slices), force_n, band_m=single,
+                                      coupling_m_per_n=coupling)
             dropped = np.isfinite(gap) & ~np.isfinite(pruned)
             if not (dropped & (gap <= st.lte_m[:, None, None])).any():
                 break
@@ -485,7 +511,7 @@ def macro_geometry_key(exp: Experiment) -> str:
 
 
 #: bump when the compliance model changes, so cached compliance is rebuilt
-COMPLIANCE_CODE_VERSION = "1"
+COMPLIANCE_CODE_VERSION = "2"   # 2: whole-gear FE, centre-line PE, FE-corrected PE, rim coupling
 
 
 def cached_compliance(exp: Experiment, pair: Pair | None = None, store_root=None) -> ToothCompliance:

@@ -44,12 +44,15 @@ def test_symmetric_case_gives_symmetric_loads(paper):
 
 def test_batched_solver_matches_reference_solver(paper):
     """The fast batched active set against a plain readable solver (contact.solve_contact_reference)
-    on the same compliance matrix: the full matrix of all pairs at a position, the contact blocks
-    frozen at the converged half-widths."""
+    on the same compliance matrix: the full matrix of all pairs at a position (rim coupling between
+    the pairs included), the contact blocks frozen at the converged half-widths."""
     exp, model = paper
     sep = model.separation(exp.designs["paper_optimum"], exp.conditions["vertical"], exact=True)
     state = model.solve(sep)
-    bending, radius = model._blocks(sep.gap_m, sep.pinion_roll_m, sep.gear_roll_m, sep.corner)
+    offsets = np.broadcast_to(model.grid.pair_offset, sep.gap_m.shape[:2])
+    bending, radius, coupling = model._blocks(sep.gap_m, sep.pinion_roll_m, sep.gear_roll_m, sep.corner,
+                                              offsets=offsets)
+    assert coupling is not None and coupling.max() > 0
     fn = model._contact_fn(radius)
     H, _ = fn(state.loads_n)
     checked = 0
@@ -59,15 +62,18 @@ def test_batched_solver_matches_reference_solver(paper):
         n = sep.gap_m.shape[2]
         C = np.zeros((n * len(pairs), n * len(pairs)))
         for a, k in enumerate(pairs):
-            C[a * n:(a + 1) * n, a * n:(a + 1) * n] = bending[p, k] + H[p, k]
+            for b, m in enumerate(pairs):
+                C[a * n:(a + 1) * n, b * n:(b + 1) * n] = bending[p, k] + H[p, k] if a == b else coupling[p, k, m]
         gap = np.concatenate([sep.gap_m[p, k] for k in pairs])
         loads_ref, approach_ref = contact.solve_contact_reference(C, gap, model.force_n)
         # the fast solve re-evaluated with the frozen blocks: same problem, same answer
         fast = ltca.solve_loaded_contact(sep.gap_m[p:p + 1, pairs], (bending + H)[p:p + 1, pairs],
                                          lambda f: (np.zeros_like(H[p:p + 1, pairs]), np.ones_like(f)),
-                                         model.force_n)
+                                         model.force_n, coupling_m_per_n=coupling[p:p + 1][:, pairs][:, :, pairs])
         assert fast.lte_m[0] == pytest.approx(approach_ref, rel=1e-9)
         assert np.abs(fast.loads_n[0].ravel() - loads_ref).max() < 1e-8 * model.force_n
+        # and the model's own solve (packed, pruned, contact blocks iterated) lands on it too
+        assert state.lte_m[p] == pytest.approx(approach_ref, abs=2e-11)   # the tolerance of its iteration
         checked += 1
     assert checked >= 5
 
