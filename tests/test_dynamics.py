@@ -23,7 +23,7 @@ def test_fourier_coefficients_of_piecewise_linear_interpolant_are_exact():
     ph, k, _ = D.synthetic_mesh(32)
     ck = D.fourier_coefficients(ph, k, 3)
     tau = np.linspace(0, 1, 200001)[:-1]
-    g = D._periodic_interp(ph, k, tau)
+    g = D.excitation.periodic_interp(ph, k, tau)
     for kk in range(4):
         assert ck[kk] == pytest.approx(np.mean(g * np.exp(-2j * np.pi * kk * tau)), abs=1e-3 * k.mean())
     assert D.fourier_fit_error(ph, k, 400) < D.fourier_fit_error(ph, k, 10)

@@ -14,7 +14,7 @@ import dagster as dg
 import pandas as pd
 
 from gear_core import dynamics as D
-from gear_core import dynamics_figures as F
+from gear_core.dynamics import figures as F
 from gear_core import store as gear_store
 
 from ..io_manager import versioned

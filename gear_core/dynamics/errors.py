@@ -1,0 +1,5 @@
+"""The one error type of the dynamics package."""
+
+
+class DynamicsError(ValueError):
+    """Bad input to the dynamics model (names the case / key and what is wrong)."""

@@ -1,0 +1,186 @@
+"""Dynamics of an experiment: parameters from the [dynamics] table, excitation from the LTCA
+table (ltca_lte), the sweeps of every design / condition and the tables the pipeline stores."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .. import ltca
+from ..geometry import member_from_experiment
+from .errors import DynamicsError
+from .excitation import fourier_fit_error
+from .parameters import blank_inertia_kgm2, equivalent_mass_kg
+from .sweep import simulate_sweeps, sweep_summary
+
+
+@dataclass
+class GearSetParameters:
+    """Lumped parameters of an experiment's gear set (:func:`gear_set_parameters`)."""
+
+    pinion_teeth: int
+    pinion_inertia_kgm2: float
+    gear_inertia_kgm2: float
+    pinion_base_radius_m: float
+    gear_base_radius_m: float
+    m_eq_kg: float
+    force_n: float
+    damping_ratio: float
+    contact_loss: bool
+    backlash_m: float | None
+    inertia_source: str
+
+
+def gear_set_parameters(exp) -> GearSetParameters:
+    """m_eq, F and the switches of the [dynamics] table of an experiment.
+
+    Inertias: ``dynamics.pinion_inertia_kgm2`` / ``gear_inertia_kgm2`` when given, otherwise a
+    disc of the material density, the pitch diameter, the member's face width and bore (:func:`blank_inertia_kgm2`).
+    F = T1 / r_b1 with the pinion torque and base radius. ``backlash_um`` is taken along the line
+    of action.
+    """
+    p = member_from_experiment(exp, "pinion")
+    g = member_from_experiment(exp, "gear")
+    dyn = exp.dynamics
+    rho = exp.material.density_kg_m3
+    j1 = dyn.pinion_inertia_kgm2 or float(blank_inertia_kgm2(2 * p.pitch_radius_m, exp.pinion.face_width_m, rho,
+                                                             exp.pinion.bore_diameter_mm * 1e-3))
+    j2 = dyn.gear_inertia_kgm2 or float(blank_inertia_kgm2(2 * g.pitch_radius_m, exp.gear.face_width_m, rho,
+                                                           exp.gear.bore_diameter_mm * 1e-3))
+    src = "file" if (dyn.pinion_inertia_kgm2 and dyn.gear_inertia_kgm2) else "pitch-disc blanks"
+    m_eq = float(equivalent_mass_kg(j1, j2, p.base_radius_m, g.base_radius_m))
+    return GearSetParameters(
+        pinion_teeth=p.teeth, pinion_inertia_kgm2=j1, gear_inertia_kgm2=j2,
+        pinion_base_radius_m=p.base_radius_m, gear_base_radius_m=g.base_radius_m, m_eq_kg=m_eq,
+        force_n=exp.operating.pinion_torque_nm / p.base_radius_m, damping_ratio=dyn.damping_ratio,
+        contact_loss=dyn.contact_loss,
+        backlash_m=None if dyn.backlash_um is None else dyn.backlash_um * 1e-6,
+        inertia_source=src)
+
+
+_LTE_COLUMNS = ("design", "condition", "mesh_phase", "ste_um")
+
+
+def excitation_from_lte(lte_table: pd.DataFrame, stiffness="secant") -> dict:
+    """(design, condition) -> (mesh_phase, stiffness_n_per_m, ste_m) from the LTCA table.
+
+    Expects the columns design, condition, mesh_phase (uniform in [0, 1)), ste_um and
+    stiffness_secant_n_per_m / stiffness_tangent_n_per_m. Rows are sorted by mesh phase; a
+    closing point at mesh phase 1.0 (a repeat of phase 0) is dropped. A stiffness that is not
+    finite and positive is an error naming the case and the first phases.
+    """
+    col = f"stiffness_{stiffness}_n_per_m"
+    missing = [c for c in (*_LTE_COLUMNS, col) if c not in lte_table.columns]
+    if missing:
+        raise DynamicsError(f"ltca_lte table: missing column(s) {', '.join(missing)}")
+    out = {}
+    for (d, c), g in lte_table.groupby(["design", "condition"], sort=False):
+        g = g.sort_values("mesh_phase")
+        ph = g["mesh_phase"].to_numpy(float)
+        if ph.size and ph[-1] >= 1.0 - 1e-12 and np.isclose(ph[0], 0.0):
+            g = g.iloc[:-1]
+            ph = ph[:-1]
+        k = g[col].to_numpy(float)
+        if not np.all(np.isfinite(k)) or np.any(k <= 0):
+            bad = g.loc[~(np.isfinite(k) & (k > 0)), "mesh_phase"].tolist()[:3]
+            raise DynamicsError(f"ltca_lte design {d!r} condition {c!r}: {col} not positive at mesh_phase {bad}")
+        out[(d, c)] = (ph, k, g["ste_um"].to_numpy(float) * 1e-6)
+    return out
+
+
+@dataclass
+class DynamicsResult:
+    """The tables of :func:`response_for_experiment` (asset names in the comments)."""
+
+    response: pd.DataFrame                 # dynamic_response
+    summary: pd.DataFrame                  # dynamic_summary
+    harmonics: pd.DataFrame                # acceleration_harmonics
+    fidelity: pd.DataFrame                 # Fourier fit error of K and e per case
+    histories: pd.DataFrame = field(default_factory=pd.DataFrame)
+    parameters: GearSetParameters | None = None
+
+
+def fidelity_table(cases: dict, harmonics: int) -> pd.DataFrame:
+    """Per case: samples, the H-harmonic Fourier fit error of K and e
+    (:func:`~gear_core.dynamics.excitation.fourier_fit_error`), mean and peak-to-peak K, p-p e."""
+    rows = []
+    for (d, c), (ph, k, e) in cases.items():
+        rows.append(dict(design=d, condition=c, samples=len(ph), harmonics=harmonics,
+                         stiffness_fit_error=fourier_fit_error(ph, k, harmonics),
+                         ste_fit_error=fourier_fit_error(ph, e, harmonics),
+                         stiffness_mean_n_per_m=float(np.mean(k)),
+                         stiffness_pp_n_per_m=float(np.ptp(k)), ste_pp_um=float(np.ptp(e) * 1e6)))
+    return pd.DataFrame(rows)
+
+
+def response_for_experiment(exp, lte_table: pd.DataFrame, *, designs=None, conditions=None,
+                            history_at_peak=True, **kwargs) -> DynamicsResult:
+    """Nonlinear speed sweeps (up and down) of every design / condition of ``lte_table``.
+
+    Uses exp.dynamics (speeds, damping ratio, inertias, contact_loss, backlash_um, harmonics,
+    stiffness 'secant' | 'tangent'). With ``history_at_peak`` the DTE time history at each
+    case's peak speed is recomputed (same continuation) and returned in ``histories``.
+    """
+    par = gear_set_parameters(exp)
+    cases = excitation_from_lte(lte_table, exp.dynamics.stiffness)
+    if designs is not None:
+        cases = {k: v for k, v in cases.items() if k[0] in designs}
+    if conditions is not None:
+        cases = {k: v for k, v in cases.items() if k[1] in conditions}
+    if not cases:
+        raise DynamicsError("ltca_lte: no rows for the requested designs / conditions")
+    speeds = exp.dynamics.speeds_rpm.values()
+    common = dict(pinion_teeth=par.pinion_teeth, m_eq_kg=par.m_eq_kg, force_n=par.force_n,
+                  damping_ratio=par.damping_ratio, speeds_rpm=speeds, contact_loss=par.contact_loss,
+                  backlash_m=par.backlash_m, harmonics=exp.dynamics.harmonics)
+    common.update(kwargs)
+    resp, harm, _ = simulate_sweeps(cases, return_all=True, **common)
+    summ = sweep_summary(resp)
+    hist = pd.DataFrame()
+    if history_at_peak:
+        peaks = sorted(set(summ.peak_speed_rpm))
+        _, _, hist = simulate_sweeps(cases, return_all=True, history_speeds_rpm=peaks,
+                                     **{**common, "speeds_rpm": speeds})
+        keep = summ.set_index(["design", "condition"])[["peak_speed_rpm", "peak_direction"]]
+        if not hist.empty:
+            sel = [keep.loc[(d, c)].peak_speed_rpm == sp and keep.loc[(d, c)].peak_direction == dr
+                   for d, c, sp, dr in zip(hist.design, hist.condition, hist.speed_rpm, hist.direction)]
+            hist = hist[np.array(sel, bool)].reset_index(drop=True)
+    return DynamicsResult(resp, summ, harm, fidelity_table(cases, exp.dynamics.harmonics), hist, par)
+
+
+def _ltca_tables(exp, designs, conditions):
+    """The ltca_lte table (LTCA of each design under each condition) of ``exp``."""
+    model = ltca.ContactModel.from_experiment(exp)
+    frames = []
+    for d in designs:
+        if d not in exp.designs:
+            raise DynamicsError(f"{exp.source}: design {d!r} does not exist (designs: {', '.join(exp.designs)})")
+        for c in conditions:
+            if c not in exp.conditions:
+                raise DynamicsError(f"{exp.source}: condition {c!r} does not exist "
+                                    f"(conditions: {', '.join(exp.conditions)})")
+            frames.append(model.analyse(exp.designs[d], exp.conditions[c], d, c).lte)
+    return pd.concat(frames, ignore_index=True)
+
+
+def result_for_experiment(exp, designs=None, conditions=None, **kwargs) -> DynamicsResult:
+    """Runs the LTCA for the designs / conditions and then :func:`response_for_experiment`."""
+    designs = list(exp.designs) if designs is None else list(designs)
+    conditions = list(exp.conditions) if conditions is None else list(conditions)
+    return response_for_experiment(exp, _ltca_tables(exp, designs, conditions), **kwargs)
+
+
+def acceleration_harmonics_for_experiment(exp, designs=None, conditions=("ideal",), direction="up",
+                                          **kwargs) -> pd.DataFrame:
+    """Tidy table design, condition, speed_rpm, order, frequency_hz, amplitude_mps2, phase_rad.
+
+    y''(t) = sum over orders of amplitude cos(2 pi frequency t + phase) at steady state
+    (t = 0 at mesh phase 0), from the ``direction`` sweep (default up) over exp's speeds.
+    """
+    res = result_for_experiment(exp, designs, conditions, history_at_peak=False,
+                                directions=(direction,), **kwargs)
+    return res.harmonics.drop(columns=["direction"]).reset_index(drop=True)
+

@@ -1,0 +1,50 @@
+"""Lumped parameters of the single-degree-of-freedom mesh model (REFERENCES.md, Dynamics).
+
+Blank inertia J, equivalent mass m_eq, natural frequency f_n, mesh frequency f_m and the
+viscous mesh damping c.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import DynamicsError
+
+
+def blank_inertia_kgm2(outer_diameter_m, face_width_m, density_kg_m3, bore_diameter_m=0.0):
+    """Polar moment of inertia of a gear blank modelled as a disc with a bore.
+
+    J = rho pi b (r_o^4 - r_i^4) / 2. For a gear the outer diameter we use is the pitch diameter
+    (see :func:`gear_core.dynamics.experiment.gear_set_parameters`): the tooth ring between root
+    and tip circle is about half material, and a full disc to the pitch circle has about the same
+    mass and inertia (within a few percent for m << r).
+    """
+    ro = 0.5 * np.asarray(outer_diameter_m, dtype=float)
+    ri = 0.5 * np.asarray(bore_diameter_m, dtype=float)
+    if np.any(ri >= ro):
+        raise DynamicsError(f"bore diameter {2 * ri} m is not smaller than the outer diameter {2 * ro} m")
+    return density_kg_m3 * math.pi * np.asarray(face_width_m, dtype=float) * (ro**4 - ri**4) / 2.0
+
+
+def equivalent_mass_kg(pinion_inertia_kgm2, gear_inertia_kgm2, pinion_base_radius_m, gear_base_radius_m):
+    """m_eq = J1 J2 / (J1 r_b2^2 + J2 r_b1^2) (REFERENCES.md, Dynamics)."""
+    j1, j2 = pinion_inertia_kgm2, gear_inertia_kgm2
+    return j1 * j2 / (j1 * gear_base_radius_m**2 + j2 * pinion_base_radius_m**2)
+
+
+def natural_frequency_hz(stiffness_n_per_m, m_eq_kg):
+    """f_n = sqrt(K_mean / m_eq) / (2 pi); an array of stiffness samples is averaged first."""
+    k_mean = float(np.mean(stiffness_n_per_m))
+    return math.sqrt(k_mean / m_eq_kg) / (2 * math.pi)
+
+
+def mesh_frequency_hz(speed_rpm, pinion_teeth):
+    """f_m = z1 n1 / 60."""
+    return np.asarray(speed_rpm, dtype=float) * pinion_teeth / 60.0
+
+
+def damping_coefficient_n_s_per_m(damping_ratio, k_mean_n_per_m, m_eq_kg):
+    """c = 2 zeta sqrt(K_mean m_eq)."""
+    return 2.0 * damping_ratio * math.sqrt(k_mean_n_per_m * m_eq_kg)

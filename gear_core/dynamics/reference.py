@@ -1,0 +1,151 @@
+"""Independent methods the validation compares the periodic solver with.
+
+- :func:`floquet_multipliers`: monodromy matrix of the homogeneous linear equation (stability,
+  parametric resonance bands);
+- :func:`harmonic_balance`: periodic solution of the linear model by Hill's method;
+- :func:`solve_ivp_sweep`: long-time integration with scipy's adaptive solver, speed by speed.
+
+References: Blankenship & Kahraman 1995 (harmonic balance); Hill's method / Floquet theory
+(e.g. Nayfeh & Mook, Nonlinear Oscillations, 1979, ch. 5).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .excitation import check_samples, fourier_coefficients, scaled_case
+from .parameters import damping_coefficient_n_s_per_m
+from .steady_state import Batch
+
+def floquet_multipliers(mesh_phase, stiffness_n_per_m, *, m_eq_kg, damping_ratio, mesh_frequency_hz,
+                        steps_per_period=48, min_steps_per_cycle=None, excitation="linear", harmonics=40):
+    """Monodromy matrices of the homogeneous linear equation m y'' + c y' + K(t) y = 0.
+
+    Returns (multipliers (n, 2) complex, monodromy (n, 2, 2)) for each mesh frequency, in the
+    scaled state (Y, dY/dtau). The response is unstable (parametric resonance) where a
+    multiplier has |mu| > 1; for 2x2 this is |tr Phi| > 1 + det Phi.
+    """
+    phase, k = check_samples(mesh_phase, stiffness_n_per_m, "stiffness_n_per_m")
+    case = scaled_case(phase, k, np.zeros_like(k), 1.0, m_eq_kg)
+    fm = np.atleast_1d(np.asarray(mesh_frequency_hz, dtype=float))
+    s = fm / case.omega_n
+    nmin = 2 * phase.size if min_steps_per_cycle is None else min_steps_per_cycle
+    batch = Batch([case], np.zeros(2 * fm.size, int), damping_ratio, np.zeros(2 * fm.size), "dte",
+                  excitation, harmonics, steps_per_period, nmin)
+    ss = np.concatenate([s, s])
+    n = batch.steps_for(ss)
+    y = np.concatenate([np.ones(fm.size), np.zeros(fm.size)])
+    u = np.concatenate([np.zeros(fm.size), np.ones(fm.size)])
+    y1, u1 = batch.cycle(y, u, ss, np.zeros_like(ss), n, np.arange(ss.size))
+    nn = fm.size
+    M = np.empty((nn, 2, 2))
+    M[:, 0, 0], M[:, 1, 0] = y1[:nn], u1[:nn]
+    M[:, 0, 1], M[:, 1, 1] = y1[nn:], u1[nn:]
+    return np.linalg.eigvals(M), M
+
+
+def harmonic_balance(mesh_phase, stiffness_n_per_m, ste_m, *, m_eq_kg, force_n, damping_ratio,
+                     mesh_frequency_hz, harmonics=40, damping_on="dte"):
+    """Periodic solution of the linear model by harmonic balance (Hill's method).
+
+    With y(t) = sum_{|k|<=H} Y_k exp(i k w_m t), K = sum K_k exp(...), e = sum E_k exp(...)
+    (Fourier coefficients of the piecewise-linear interpolants, :func:`fourier_coefficients`),
+    balancing harmonic k gives  (-m (k w)^2 + i c k w) Y_k + sum_j K_{k-j} Y_j
+    = F delta_k0 + sum_j K_{k-j} E_j + a_d i c k w E_k  for |k| <= H.
+
+    Returns a dict of arrays over the mesh frequencies: ``y_coef`` (n, 2H+1) complex, m, for
+    k = -H..H; ``rms_acceleration_mps2``; ``dte_rms_um``; ``dte_mean_um``.
+    """
+    phase, k = check_samples(mesh_phase, stiffness_n_per_m, "stiffness_n_per_m")
+    _, e = check_samples(mesh_phase, ste_m, "ste_m")
+    H = int(harmonics)
+    kc = fourier_coefficients(phase, k, 2 * H)
+    ec = fourier_coefficients(phase, e, H)
+    kfull = np.concatenate([np.conj(kc[:0:-1]), kc])     # index j + 2H for j = -2H..2H
+    efull = np.concatenate([np.conj(ec[:0:-1]), ec])     # k = -H..H
+    idx = np.arange(-H, H + 1)
+    T = kfull[(idx[:, None] - idx[None, :]) + 2 * H]    # Toeplitz K_{k-j}
+    c = damping_coefficient_n_s_per_m(damping_ratio, float(k.mean()), m_eq_kg)
+    ad = 1.0 if damping_on == "deflection" else 0.0
+    fm = np.atleast_1d(np.asarray(mesh_frequency_hz, dtype=float))
+    w = 2 * np.pi * fm[:, None] * idx[None, :]            # (n, 2H+1)
+    A = T[None, :, :] + np.einsum("nk,kj->nkj", -m_eq_kg * w**2 + 1j * c * w, np.eye(idx.size))
+    rhs = (T @ efull)[None, :] + ad * 1j * c * w * efull[None, :]
+    rhs = rhs.astype(complex)
+    rhs[:, H] += force_n
+    yk = np.linalg.solve(A, rhs[..., None])[..., 0]
+    ak = -(w**2) * yk
+    rms_a = np.sqrt(np.sum(np.abs(ak) ** 2, axis=1))     # sum over +-k of |a_k|^2 (a_0 = 0)
+    y_ac = np.sqrt(np.sum(np.abs(yk) ** 2, axis=1) - np.abs(yk[:, H]) ** 2)
+    return dict(y_coef=yk, rms_acceleration_mps2=rms_a, dte_rms_um=y_ac * 1e6,
+                dte_mean_um=yk[:, H].real * 1e6)
+
+
+def solve_ivp_sweep(mesh_phase, stiffness_n_per_m, ste_m, *, pinion_teeth, m_eq_kg, force_n,
+                    damping_ratio, speeds_rpm, contact_loss=True, backlash_m=None, rtol=1e-9,
+                    tol=1e-8, max_cycles=2000, chunk=10, samples_per_cycle=512, method="DOP853"):
+    """Plain reference: scipy.integrate.solve_ivp in physical time, speed by speed (up sweep).
+
+    Each speed starts from the previous speed's state and is integrated in chunks of ``chunk``
+    mesh cycles until the state at consecutive cycle ends changes by less than ``tol`` static
+    deflections; then one more cycle is sampled at ``samples_per_cycle`` points and the
+    acceleration is taken from the equation of motion. Used by the benchmark and the tests.
+    """
+    from scipy.integrate import solve_ivp
+
+    phase, k = check_samples(mesh_phase, stiffness_n_per_m, "stiffness_n_per_m")
+    _, e = check_samples(mesh_phase, ste_m, "ste_m")
+    kmean = float(k.mean())
+    c = damping_coefficient_n_s_per_m(damping_ratio, kmean, m_eq_kg)
+    delta = force_n / kmean
+    bl = (np.inf if backlash_m is None else backlash_m) if contact_loss else 0.0
+    xp = np.concatenate([phase - 1, phase, phase + 1])
+    kp = np.tile(k, 3)
+    ep = np.tile(e, 3)
+
+    def contact(x):
+        return x - min(max(x, -bl), 0.0)
+
+    rows = []
+    y = np.array([e[0] + force_n / k[0], 0.0])
+    for sp in np.sort(np.asarray(speeds_rpm, dtype=float)):
+        fm = sp * pinion_teeth / 60.0        # f_m = z1 n1 / 60
+        T = 1.0 / fm
+        atol = 1e-6 * delta * np.array([1.0, 2 * np.pi * fm])
+
+        def rhs(t, z):
+            ph = (t * fm) % 1.0
+            kk = np.interp(ph, xp, kp)
+            ee = np.interp(ph, xp, ep)
+            return [z[1], (force_n - c * z[1] - kk * contact(z[0] - ee)) / m_eq_kg]
+
+        t0 = 0.0
+        ncyc = 0
+        max_step = T / max(64, 2 * phase.size)
+        while ncyc < max_cycles:
+            tev = t0 + T * np.arange(1, chunk + 1)
+            sol = solve_ivp(rhs, (t0, tev[-1]), y, method=method, t_eval=tev, rtol=rtol,
+                            atol=atol, max_step=max_step)
+            ncyc += chunk
+            zs = sol.y
+            y = zs[:, -1]
+            t0 = tev[-1]
+            d = max(abs(zs[0, -1] - zs[0, -2]) / delta, abs(zs[1, -1] - zs[1, -2]) / (delta * fm))
+            if d < tol * 10:
+                break
+        tev = t0 + T * np.arange(samples_per_cycle + 1) / samples_per_cycle
+        sol = solve_ivp(rhs, (t0, tev[-1]), y, method=method, t_eval=tev, rtol=rtol,
+                        atol=atol, max_step=max_step)
+        yy, vv = sol.y[:, :-1]
+        ph = (tev[:-1] * fm) % 1.0
+        kk = np.interp(ph, xp, kp)
+        ee = np.interp(ph, xp, ep)
+        fx = np.array([contact(v) for v in yy - ee])
+        acc = (force_n - c * vv - kk * fx) / m_eq_kg
+        rows.append(dict(speed_rpm=sp, rms_acceleration_mps2=float(np.std(acc)),
+                         dte_rms_um=float(np.std(yy) * 1e6), dte_pp_um=float(np.ptp(yy) * 1e6),
+                         dynamic_factor=float(np.max(kk * fx) / force_n), cycles_integrated=ncyc,
+                         contact_loss=bool(np.min(yy - ee) < 0)))
+        y = sol.y[:, -1]
+    return pd.DataFrame(rows)
