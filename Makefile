@@ -1,4 +1,4 @@
-# gearcore: `make run` materialises every asset, `make test` runs the tests.
+# gearcore: `make run` brings every asset up to date (only what is stale is recomputed), `make test` runs the tests.
 # Every target sets up .venv from requirements.lock first (once; again when the lock or
 # pyproject.toml change).
 
@@ -23,13 +23,10 @@ $(DAGSTER_HOME)/dagster.yaml: dagster.yaml
 	mkdir -p $(DAGSTER_HOME)
 	cp dagster.yaml $@
 
+# Observes the sources, writes a virtual-rig campaign when the rig folder has none, then
+# materialises only what is missing or stale (see pipelines/run.py) and prints the report path.
 run: $(STAMP) $(DAGSTER_HOME)/dagster.yaml
-	$(BIN)/dagster asset materialize --select '*' -m pipelines.definitions
-	@echo
-	@echo "Artefacts (versioned Parquet, STL, PNG): $(GEARCORE_STORE)"
-	@echo "  manifest:  $(GEARCORE_STORE)/manifest.parquet"
-	@echo "  in Python: from gear_core import store; store.load('tooth_surfaces')"
-	@echo "Dagster run history: $(DAGSTER_HOME)  (make ui to browse)"
+	$(BIN)/python -m pipelines.run
 
 # pytest exit 5 means no tests were collected: that is a failure, said out loud.
 test: $(STAMP)
