@@ -221,14 +221,23 @@ def _publish(tmp: Path, final: Path) -> bool:
     return True
 
 
-def _write_bytes_tmp(final: Path, data: bytes) -> Path:
+def _write_tmp(final: Path, write) -> Path:
+    """Temporary file beside ``final`` filled by ``write(fh)``, flushed and fsynced."""
     final.parent.mkdir(parents=True, exist_ok=True)
     tmp = _tmp_name(final)
     with open(tmp, "wb") as fh:
-        fh.write(data)
+        write(fh)
         fh.flush()
         os.fsync(fh.fileno())
     return tmp
+
+
+def _write_bytes_tmp(final: Path, data: bytes) -> Path:
+    return _write_tmp(final, lambda fh: fh.write(data))
+
+
+def _write_parquet_tmp(final: Path, table: pa.Table) -> Path:
+    return _write_tmp(final, lambda fh: pq.write_table(table, fh))
 
 
 # --------------------------------------------------------------------------- manifest
@@ -258,11 +267,7 @@ def _append_manifest(store: Path, row: dict) -> None:
     new = new.astype({"rows": "int64", "reused": "bool"})
     table = pa.Table.from_pandas(new[MANIFEST_COLUMNS], preserve_index=False)
     final = store / MANIFEST
-    tmp = _tmp_name(final)
-    with open(tmp, "wb") as fh:
-        pq.write_table(table, fh)
-        fh.flush()
-        os.fsync(fh.fileno())
+    tmp = _write_parquet_tmp(final, table)
     os.replace(tmp, final)
     _fsync_dir(store)
 
@@ -330,12 +335,7 @@ def write(
         schema_meta = dict(table.schema.metadata or {})
         schema_meta[META_KEY] = json.dumps(info, sort_keys=True).encode()
         table = table.replace_schema_metadata(schema_meta)
-        final.parent.mkdir(parents=True, exist_ok=True)
-        tmp = _tmp_name(final)
-        with open(tmp, "wb") as fh:
-            pq.write_table(table, fh)
-            fh.flush()
-            os.fsync(fh.fileno())
+        tmp = _write_parquet_tmp(final, table)
     with _locked(store):
         published = _publish(tmp, final) if tmp is not None else False
         _append_manifest(store, {

@@ -102,8 +102,19 @@ def mirror(surface: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return out
 
 
-def _members(exp: Experiment) -> dict[str, Member]:
-    return {name: geometry.member_from_experiment(exp, name) for name in MEMBERS}
+def _right_surfaces(exp: Experiment, designs, n_profile: int, n_face: int):
+    """(design, member name, right-flank surface) of both gears of the designs (all when None)."""
+    designs = list(exp.designs) if designs is None else list(designs)
+    members = {name: geometry.member_from_experiment(exp, name) for name in MEMBERS}
+    for design in designs:
+        spec = exp.designs[design]
+        for name, mem in members.items():
+            yield design, name, member_surface(mem, getattr(spec, name), n_profile, n_face)
+
+
+def _kind_names(kind) -> np.ndarray:
+    """Point kind codes (0 root, 1 fillet, 2 involute, 3 tip) as names."""
+    return np.array([KIND_NAMES[k] for k in range(4)], dtype=object)[kind]
 
 
 def surface_table(exp: Experiment, designs=None, n_profile: int = 200, n_face: int = 41) -> pd.DataFrame:
@@ -113,22 +124,17 @@ def surface_table(exp: Experiment, designs=None, n_profile: int = 200, n_face: i
     face_index (0 at z = -b/2), x_mm, y_mm, z_mm, nx, ny, nz (unit outward normal), roll_mm
     (NaN off the involute), kind ('root'|'fillet'|'involute'), deviation_um.
     """
-    designs = list(exp.designs) if designs is None else list(designs)
-    members = _members(exp)
     frames = []
-    for design in designs:
-        spec = exp.designs[design]
-        for name, mem in members.items():
-            right = member_surface(mem, getattr(spec, name), n_profile, n_face)
-            for flank, s in (("left", mirror(right)), ("right", right)):
-                frames.append(_frame(design, name, flank, s))
+    for design, name, right in _right_surfaces(exp, designs, n_profile, n_face):
+        for flank, s in (("left", mirror(right)), ("right", right)):
+            frames.append(_frame(design, name, flank, s))
     return pd.concat(frames, ignore_index=True)
 
 
 def _frame(design: str, member: str, flank: str, s: dict) -> pd.DataFrame:
     n_face, n_prof = s["x"].shape
     fi, pi = np.meshgrid(np.arange(n_face), np.arange(n_prof), indexing="ij")
-    kinds = np.array([KIND_NAMES[k] for k in range(4)], dtype=object)[s["kind"]]
+    kinds = _kind_names(s["kind"])
     n = n_face * n_prof
     return pd.DataFrame({
         "design": np.full(n, design, dtype=object),
@@ -149,24 +155,18 @@ def profile_table(exp: Experiment, designs=None, n_points: int = 200) -> pd.Data
     Columns: design, member, flank, point_index, x_mm, y_mm, radius_mm, nx, ny, roll_mm, kind,
     deviation_um (tip relief at mid-face).
     """
-    designs = list(exp.designs) if designs is None else list(designs)
-    members = _members(exp)
     frames = []
-    for design in designs:
-        spec = exp.designs[design]
-        for name, mem in members.items():
-            right = member_surface(mem, getattr(spec, name), n_points, 3)
-            mid = {k: (v[1] if np.ndim(v) == 2 else v) for k, v in right.items()}
-            for flank, s in (("left", mirror(mid)), ("right", mid)):
-                kinds = np.array([KIND_NAMES[k] for k in range(4)], dtype=object)[s["kind"]]
-                n = len(s["x"])
-                frames.append(pd.DataFrame({
-                    "design": np.full(n, design, dtype=object), "member": np.full(n, name, dtype=object),
-                    "flank": np.full(n, flank, dtype=object), "point_index": np.arange(n),
-                    "x_mm": 1e3 * s["x"], "y_mm": 1e3 * s["y"], "radius_mm": 1e3 * np.hypot(s["x"], s["y"]),
-                    "nx": s["nx"], "ny": s["ny"], "roll_mm": 1e3 * s["roll"], "kind": kinds,
-                    "deviation_um": 1e6 * s["deviation"],
-                }))
+    for design, name, right in _right_surfaces(exp, designs, n_points, 3):
+        mid = {k: (v[1] if np.ndim(v) == 2 else v) for k, v in right.items()}
+        for flank, s in (("left", mirror(mid)), ("right", mid)):
+            n = len(s["x"])
+            frames.append(pd.DataFrame({
+                "design": np.full(n, design, dtype=object), "member": np.full(n, name, dtype=object),
+                "flank": np.full(n, flank, dtype=object), "point_index": np.arange(n),
+                "x_mm": 1e3 * s["x"], "y_mm": 1e3 * s["y"], "radius_mm": 1e3 * np.hypot(s["x"], s["y"]),
+                "nx": s["nx"], "ny": s["ny"], "roll_mm": 1e3 * s["roll"], "kind": _kind_names(s["kind"]),
+                "deviation_um": 1e6 * s["deviation"],
+            }))
     return pd.concat(frames, ignore_index=True)
 
 
