@@ -1,0 +1,73 @@
+"""The `make run` driver (pipelines.run) on a toy chain with the platform's store IO manager:
+first pass materialises what is missing, a second pass recomputes nothing and says so, a changed
+source reruns its downstream, and an upstream that recomputes to identical content stops there."""
+
+import hashlib
+from pathlib import Path
+
+import dagster as dg
+import pandas as pd
+
+from pipelines.io_manager import GearStoreIOManager, versioned
+from pipelines.run import Runner
+
+CALLS: list[str] = []
+
+
+def _toy_defs(src_file: Path, store_root: Path) -> dg.Definitions:
+    @dg.observable_source_asset(key="toy_source")
+    def toy_source():
+        return dg.DataVersion(hashlib.sha256(src_file.read_bytes()).hexdigest())
+
+    @dg.asset(deps=["toy_source"], code_version="1")
+    def parsed() -> dg.Output:
+        CALLS.append("parsed")
+        return versioned(pd.DataFrame({"value": [float(v) for v in src_file.read_text().split()]}))
+
+    @dg.asset(code_version="1")
+    def rounded(parsed: pd.DataFrame) -> dg.Output:
+        CALLS.append("rounded")
+        return versioned(parsed.round(0))
+
+    @dg.asset(code_version="1")
+    def costly(rounded: pd.DataFrame) -> dg.Output:
+        CALLS.append("costly")
+        return versioned(rounded * 2)
+
+    job = dg.define_asset_job("observe_sources", selection=dg.AssetSelection.assets("toy_source"))
+    return dg.Definitions(assets=[toy_source, parsed, rounded, costly], jobs=[job],
+                          resources={"io_manager": GearStoreIOManager(root=str(store_root))})
+
+
+def _run(defs, instance):
+    runner = Runner(defs, instance)
+    runner.observe()
+    runner.bring_up_to_date()
+    assert runner.summary() == 0
+    return {k.to_user_string(): v for k, v in runner.done.items()}
+
+
+def test_runner_recomputes_only_what_changed(tmp_path, capsys):
+    src = tmp_path / "input.txt"
+    src.write_text("1.2 2.6")
+    defs = _toy_defs(src, tmp_path / "store")
+    with dg.instance_for_test() as instance:
+        CALLS.clear()
+        assert _run(defs, instance) == {"parsed": "materialised", "rounded": "materialised",
+                                        "costly": "materialised"}
+        assert CALLS == ["parsed", "rounded", "costly"]
+
+        CALLS.clear()
+        assert _run(defs, instance) == {}                          # nothing changed
+        assert CALLS == []
+        assert "nothing was recomputed" in capsys.readouterr().out
+
+        src.write_text("1.4 2.6")                                  # new content, same rounding
+        CALLS.clear()
+        assert _run(defs, instance) == {"parsed": "materialised", "rounded": "materialised"}
+        assert CALLS == ["parsed", "rounded"]                      # costly: inputs identical
+
+        src.write_text("3.4 2.6")
+        CALLS.clear()
+        _run(defs, instance)
+        assert CALLS == ["parsed", "rounded", "costly"]
