@@ -72,12 +72,9 @@ def _solve_fixed_blocks(C, gap, active, total_load, coupling=None):
     row and zero right-hand side, so the batched solve stays square.
     """
     used = active.any(axis=2)
-    a = active[used].astype(float)
-    Cu = C[used]
-    Cu = Cu * a[:, :, None] * a[:, None, :]
-    diag = np.einsum("bii->bi", Cu)
-    diag += 1.0 - a
-    rhs = np.stack([a, np.where(active[used], gap[used], 0.0)], axis=-1)
+    a = active[used]
+    Cu = np.where(a[:, :, None] & a[:, None, :], C[used], np.eye(C.shape[-1]))
+    rhs = np.stack([a.astype(float), np.where(a, gap[used], 0.0)], axis=-1)
     sol = np.linalg.solve(Cu, rhs)
     y = np.zeros(active.shape)
     z = np.zeros(active.shape)

@@ -313,15 +313,14 @@ def superposed_separation(base: Separation, pair: Pair, design: Design) -> Separ
             via_other = u0 + (start - r0) / np.where(np.abs(j) > 1e-12, j, np.inf)
             kinks.append(np.where(own, start, via_other))
     kinks = np.sort(np.clip(np.stack(np.broadcast_arrays(*kinks)), lo, hi), axis=0)
-    candidates = list(kinks)
+    # the vertex of each quadratic piece, from one three-point probe of every piece
+    a, b = kinks[:-1], kinks[1:]
+    mid = 0.5 * (a + b)
     h = 1e-7
-    for a, b in zip(kinks[:-1], kinks[1:]):       # the vertex of each quadratic piece
-        mid = 0.5 * (a + b)
-        fm, f0, fp = total(mid - h), total(mid), total(mid + h)
-        curv = (fp - 2 * f0 + fm) / h**2
-        step = np.where(curv > 0, -(fp - fm) / (2 * h) / np.where(curv > 0, curv, 1.0), 0.0)
-        candidates.append(np.clip(mid + step, a, b))
-    candidates = np.stack(candidates)
+    fm, f0, fp = total(np.stack([mid - h, mid, mid + h]))
+    curv = (fp - 2 * f0 + fm) / h**2
+    step = np.where(curv > 0, -(fp - fm) / (2 * h) / np.where(curv > 0, curv, 1.0), 0.0)
+    candidates = np.concatenate([kinks, np.clip(mid + step, a, b)])
     values = total(candidates)
     best = np.argmin(np.where(np.isfinite(values), values, np.inf), axis=0)
     u = np.take_along_axis(candidates, best[None], axis=0)[0]
