@@ -57,6 +57,9 @@ EAGER = (
 #: optional upstreams: read from the store when computed, never awaited
 SOFT_DEPS = {
     "ltca": ("optimum_design",), "ltca_lte": ("optimum_design",), "ltca_load_distribution": ("optimum_design",),
+    # the report shows "not computed" for a missing part (applies when report.py sets no condition)
+    "report": ("objective_grid", "optimization_study", "pareto_front", "optimum_design", "dynamic_summary",
+               "rig_rms", "rig_speed_frequency_map", "test_vs_simulation"),
 }
 SCHEDULED = {
     "dynamic_response": DYNAMICS_CRON,
@@ -96,9 +99,22 @@ def apply_policy(assets: list) -> list:
     return out
 
 
+#: Optuna studies: launched by their own automation sensor with the run tag that dagster.yaml
+#: limits to one run at a time (op tags do not count for run tag concurrency)
+STUDY_ASSETS = ("objective_grid", "optimization_study", "pareto_front")
+STUDY_TAG = "gearcore/study"
+
 automation_sensor = dg.AutomationConditionSensorDefinition(
-    "gearcore_automation", target=dg.AssetSelection.all(),
+    "gearcore_automation", target=dg.AssetSelection.all() - dg.AssetSelection.assets(*STUDY_ASSETS),
     default_status=dg.DefaultSensorStatus.RUNNING, minimum_interval_seconds=30,
     description="Evaluates the assets' automation conditions (eager cheap assets, code-version "
-                "changes, cron for the studies and the dynamic sweep); RUNNING by default.",
+                "changes, cron for the dynamic sweep); RUNNING by default.",
+)
+
+study_automation_sensor = dg.AutomationConditionSensorDefinition(
+    "gearcore_study_automation", target=dg.AssetSelection.assets(*STUDY_ASSETS),
+    run_tags={STUDY_TAG: "tip_relief"},
+    default_status=dg.DefaultSensorStatus.RUNNING, minimum_interval_seconds=60,
+    description="The Optuna studies' cron conditions; runs carry the gearcore/study tag (one study "
+                "at a time, dagster.yaml); RUNNING by default.",
 )

@@ -9,7 +9,8 @@ plus the platform pieces:
 - :mod:`pipelines.automation`: the automation policy (eager cheap assets with code-version
   changes, cron for the studies and the dynamic sweep), filled in where an asset declares no
   condition, and the automation sensor ``gearcore_automation`` that runs by default (Dagster's
-  own default sensor is stopped by default);
+  own default sensor is stopped by default), and ``gearcore_study_automation`` for the Optuna
+  studies, whose runs carry the ``gearcore/study`` tag (one study at a time, dagster.yaml);
 - :mod:`pipelines.checks`: cross-domain asset checks (optimum vs grid, paper bands, ...);
 - the platform's resources.
 """
@@ -25,7 +26,7 @@ from dagster._core.definitions.unresolved_asset_job_definition import Unresolved
 from . import assets as _assets_pkg
 from . import checks as _checks
 from . import sources as _sources
-from .automation import apply_policy, automation_sensor
+from .automation import apply_policy, automation_sensor, study_automation_sensor
 from .resources import default_resources
 
 
@@ -51,7 +52,7 @@ all_assets = apply_policy([*_sources.SOURCE_ASSETS, *dg.load_assets_from_modules
 defs = dg.Definitions(
     assets=all_assets,
     asset_checks=dg.load_asset_checks_from_modules([*_modules, _checks]),
-    sensors=[automation_sensor, *_collect([*_modules, *_platform], dg.SensorDefinition)],
+    sensors=[automation_sensor, study_automation_sensor, *_collect([*_modules, *_platform], dg.SensorDefinition)],
     schedules=_collect([*_modules, *_platform], dg.ScheduleDefinition),
     jobs=_collect([*_modules, *_platform], (dg.JobDefinition, UnresolvedAssetJobDefinition)),
     resources=default_resources(),

@@ -21,6 +21,9 @@ def test_definitions_hold_sources_sensors_schedule_and_checks():
     assert dg.AssetKey("rig_folder") in graph.get(dg.AssetKey("rig_recordings")).parent_keys
     assert defs.resolve_sensor_def("gearcore_automation").default_status == dg.DefaultSensorStatus.RUNNING
     assert defs.resolve_sensor_def("rig_recordings_sensor").default_status == dg.DefaultSensorStatus.RUNNING
+    study = defs.resolve_sensor_def("gearcore_study_automation")
+    assert study.default_status == dg.DefaultSensorStatus.RUNNING
+    assert study.run_tags == {"gearcore/study": "tip_relief"}
     sched = defs.resolve_schedule_def("observe_sources_schedule")
     assert sched.default_status == dg.DefaultScheduleStatus.RUNNING
     assert sched.job_name == "observe_sources"
