@@ -29,9 +29,6 @@ def run(args) -> int:
     from .. import dynamics
 
     exp = common.load(args)
-    if args.design not in exp.designs:
-        raise dynamics.DynamicsError(f"{args.file}: design {args.design!r} does not exist "
-                                     f"(designs: {', '.join(exp.designs)})")
     start = time.perf_counter()
     extra = {"contact_loss": False} if args.linear else {}
     res = dynamics.result_for_experiment(exp, [args.design], None, history_at_peak=False, **extra)

@@ -59,13 +59,9 @@ def _harmonics(args, exp, designs):
         if not path.is_file():
             raise ValueError(f"{path}: harmonics table not found")
         return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    try:
-        from .. import dynamics
-        fn = dynamics.acceleration_harmonics_for_experiment
-    except (ImportError, AttributeError):
-        raise ValueError("gear_core.dynamics.acceleration_harmonics_for_experiment is not available; "
-                         "pass --harmonics PATH") from None
-    return fn(exp, designs=designs, conditions=(args.condition,))
+    from .. import dynamics
+
+    return dynamics.acceleration_harmonics_for_experiment(exp, designs=designs, conditions=(args.condition,))
 
 
 def run_simulate(args) -> int:

@@ -153,16 +153,15 @@ def response_for_experiment(exp, lte_table: pd.DataFrame, *, designs=None, condi
 
 def _ltca_tables(exp, designs, conditions):
     """The ltca_lte table (LTCA of each design under each condition) of ``exp``."""
-    model = ltca.ContactModel.from_experiment(exp)
-    frames = []
     for d in designs:
         if d not in exp.designs:
             raise DynamicsError(f"{exp.source}: design {d!r} does not exist (designs: {', '.join(exp.designs)})")
-        for c in conditions:
-            if c not in exp.conditions:
-                raise DynamicsError(f"{exp.source}: condition {c!r} does not exist "
-                                    f"(conditions: {', '.join(exp.conditions)})")
-            frames.append(model.analyse(exp.designs[d], exp.conditions[c], d, c).lte)
+    for c in conditions:
+        if c not in exp.conditions:
+            raise DynamicsError(f"{exp.source}: condition {c!r} does not exist "
+                                f"(conditions: {', '.join(exp.conditions)})")
+    model = ltca.ContactModel.from_experiment(exp)
+    frames = [model.analyse(exp.designs[d], exp.conditions[c], d, c).lte for d in designs for c in conditions]
     return pd.concat(frames, ignore_index=True)
 
 

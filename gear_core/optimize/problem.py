@@ -439,12 +439,6 @@ def evaluator_for_experiment(exp: Experiment, kind: str = "ltca") -> Evaluator:
         return AnalyticEvaluator(conditions=tuple(exp.conditions))
     if kind != "ltca":
         raise OptimizationError(f"unknown evaluator {kind!r} (ltca | analytic)")
-    try:
-        from gear_core import ltca  # noqa: F401
-    except ImportError as err:
-        raise OptimizationError(
-            f"{exp.source}: the LTCA evaluator needs gear_core.ltca, which cannot be imported "
-            f"({err}); use the analytic evaluator for a demonstration") from None
     return LTCAEvaluator(exp)
 
 

@@ -27,7 +27,6 @@ import queue as _queue
 import re
 import socket
 import sys
-import time
 from pathlib import Path
 
 import numpy as np

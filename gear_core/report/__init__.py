@@ -146,8 +146,6 @@ def build(out_dir, experiment=None, versions: dict[str, str | None] | None = Non
           store_root=None) -> ReportResult:
     """Write a report into ``out_dir`` from the given store versions of the summary assets
     (asset -> version; missing or None: that part is "not computed"). Default: the latest ones."""
-    from gear_core import store
-
     versions = dict(latest_versions(store_root=store_root) if versions is None else versions)
     frames = {a: _load(a, versions.get(a), store_root) for a in (*TABLE_ASSETS, "rig_speed_frequency_map")}
     tables = report_tables(experiment, ltca=frames["ltca"], optimum_design=frames["optimum_design"],

@@ -18,7 +18,6 @@ the same result.
 from __future__ import annotations
 
 import hashlib
-import io
 import shutil
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
