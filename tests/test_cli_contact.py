@@ -4,12 +4,8 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
-import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT, ROOT
 
 
 def run(*args, store):

@@ -3,12 +3,10 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT, ROOT
 
 
 def run(*args):

@@ -6,7 +6,6 @@ REFERENCES.md, not taken from the module under test.
 
 import math
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +14,8 @@ from scipy.optimize import brentq
 from gear_core import geometry as g
 from gear_core.config import ConfigError, FlankModification, TipRelief, load_experiment
 
-EXPERIMENT = Path(__file__).resolve().parents[1] / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT
+
 ALPHA = math.radians(20.0)
 
 

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import optuna
-import pandas as pd
 import pytest
 from optuna.trial import TrialState
 
@@ -24,8 +23,8 @@ from gear_core.optimize import (AnalyticEvaluator, OptimizationError, Problem, c
                                 pareto_table, run_study, trials_table)
 from gear_core.optimize.figures import convergence_png, landscape_png, pareto_png
 
-ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import ROOT
+from helpers import EXPERIMENT as PAPER
 
 
 def paper_dict() -> dict:

@@ -1,21 +1,16 @@
-"""The optimiser on the real LTCA (gear_core.ltca): skipped only when gear_core.ltca cannot be
-imported. A short study on the paper case: the base design scores 3.0 (eq. 1), the optimiser
-improves on it, and the trials table carries the LTCA's figures. (How our optimum compares with
-the paper's Table 4 / 5 is a validation question, not asserted here.)"""
+"""The optimiser on the real LTCA (gear_core.ltca). A short study on the paper case: the base
+design scores 3.0 (eq. 1), the optimiser improves on it, and the trials table carries the LTCA's
+figures. (How our optimum compares with the paper's Table 4 / 5 is a validation question, not
+asserted here.)"""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-ltca = pytest.importorskip("gear_core.ltca", reason="gear_core.ltca cannot be imported")
+from gear_core.config import load_experiment
+from gear_core.optimize import LTCAEvaluator, Problem, evaluator_for_experiment, run_study, trials_table
 
-from gear_core.config import load_experiment  # noqa: E402
-from gear_core.optimize import (LTCAEvaluator, Problem, evaluator_for_experiment, run_study,  # noqa: E402
-                                trials_table)
-
-PAPER = Path(__file__).resolve().parents[1] / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT as PAPER
 
 
 def test_short_study_on_the_ltca(tmp_path, monkeypatch):

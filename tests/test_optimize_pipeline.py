@@ -3,14 +3,12 @@
 from pathlib import Path
 
 import dagster as dg
-import pandas as pd
 import pytest
 
 from gear_core import store
 from gear_core.config import load_experiment
 
-ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT
 
 
 def test_materialize_optimisation_chain(tmp_path, monkeypatch):

@@ -4,20 +4,11 @@ import json
 from pathlib import Path
 
 import dagster as dg
-import numpy as np
-import pandas as pd
 import pytest
 
 from gear_core import store
 
-ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
-
-
-@pytest.fixture
-def tmp_store(tmp_path, monkeypatch):
-    monkeypatch.setenv("GEARCORE_STORE", str(tmp_path / "store"))
-    return tmp_path / "store"
+from helpers import EXPERIMENT
 
 
 def resources(root, experiment=EXPERIMENT):

@@ -9,15 +9,14 @@ from __future__ import annotations
 
 import os
 import subprocess
-from pathlib import Path
 
 import optuna
 import pytest
 from optuna.trial import TrialState
 
-ROOT = Path(__file__).resolve().parents[1]
+from helpers import EXPERIMENT, ROOT
+
 SCRIPT = ROOT / "scripts" / "postgres.sh"
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
 
 pytestmark = pytest.mark.skipif(os.environ.get("GEARCORE_PG_TESTS") == "0",
                                 reason="GEARCORE_PG_TESTS=0: PostgreSQL tests switched off")

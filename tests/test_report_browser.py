@@ -209,7 +209,6 @@ def test_a_broken_figure_is_detected(browser, synthetic_report, tmp_path):
 
 
 def test_screenshot_is_not_blank(browser, synthetic_report, tmp_path):
-    import numpy as np
     from matplotlib.image import imread
 
     path, _ = synthetic_report

@@ -14,9 +14,8 @@ from gear_core import store
 
 from test_report_browser import chromium, image_check
 
-ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
-SAMPLE = ROOT / "tests" / "data" / "rig_sample"
+from helpers import EXPERIMENT
+from helpers import RIG_SAMPLE as SAMPLE
 
 
 def _small_experiment(tmp_path: Path, rig_folder: Path) -> Path:

@@ -1,6 +1,5 @@
 """Import and validation of test-rig campaigns (DESIGN.md section 6)."""
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -9,14 +8,15 @@ import pytest
 from gear_core import rig as R
 from gear_core.config import load_experiment
 
-ROOT = Path(__file__).resolve().parents[1]
-SAMPLE = ROOT / "tests" / "data" / "rig_sample"
+from helpers import EXPERIMENT
+from helpers import RIG_SAMPLE as SAMPLE
+
 FS = 51200.0
 
 
 @pytest.fixture
 def settings():
-    return R.RigSettings.from_experiment(load_experiment(ROOT / "experiments" / "paper_2022" / "gear_set.toml"))
+    return R.RigSettings.from_experiment(load_experiment(EXPERIMENT))
 
 
 def _sine(n=5120, fs=FS, f=1000.0, a=2.0):

@@ -9,9 +9,8 @@ import pandas as pd
 from gear_core import rig as R
 from gear_core import store
 
-ROOT = Path(__file__).resolve().parents[1]
-SAMPLE = ROOT / "tests" / "data" / "rig_sample"
-EXPERIMENT = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT
+from helpers import RIG_SAMPLE as SAMPLE
 
 
 def _experiment_with_folder(tmp_path, folder) -> Path:
@@ -24,7 +23,7 @@ def _experiment_with_folder(tmp_path, folder) -> Path:
 
 @dg.asset(name="dynamic_response")
 def _dynamic_response() -> pd.DataFrame:
-    """Stand-in for the dynamics helper's table (same columns), from the toy harmonics."""
+    """Stand-in for the dynamic_response asset (same columns), from the toy harmonics."""
     h = R.toy_acceleration_harmonics(np.arange(300.0, 30001.0, 300.0), n_orders=6)
     g = h.groupby(["design", "condition", "speed_rpm"])["amplitude_mps2"]
     df = g.apply(lambda a: float(np.sqrt(np.sum(a ** 2) / 2))).rename("rms_acceleration_mps2").reset_index()

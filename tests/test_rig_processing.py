@@ -11,9 +11,8 @@ from gear_core import rig as R
 from gear_core.cli import main
 from gear_core.rig import figures
 
-ROOT = Path(__file__).resolve().parents[1]
-SAMPLE = ROOT / "tests" / "data" / "rig_sample"
-EXP = ROOT / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT as EXP
+from helpers import RIG_SAMPLE as SAMPLE
 
 
 @pytest.fixture

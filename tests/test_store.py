@@ -12,12 +12,6 @@ import pytest
 from gear_core import store
 
 
-@pytest.fixture
-def root(tmp_path, monkeypatch):
-    monkeypatch.setenv("GEARCORE_STORE", str(tmp_path / "store"))
-    return tmp_path / "store"
-
-
 def table(n=5, offset=0.0):
     return pd.DataFrame({
         "design": ["original"] * n,
@@ -28,23 +22,23 @@ def table(n=5, offset=0.0):
     })
 
 
-def test_root_from_env(root):
-    assert store.root() == root.resolve()
+def test_root_from_env(tmp_store):
+    assert store.root() == tmp_store.resolve()
 
 
-def test_write_load_roundtrip_and_layout(root):
+def test_write_load_roundtrip_and_layout(tmp_store):
     df = table()
     res = store.write("ltca", df, code_version="1", inputs={"experiment": "abc"}, run_id="r1")
-    assert res.path == root.resolve() / "ltca" / f"{res.version}.parquet"
+    assert res.path == tmp_store.resolve() / "ltca" / f"{res.version}.parquet"
     assert res.path.exists() and not res.reused and res.rows == 5
     pd.testing.assert_frame_equal(store.load("ltca"), df)
     pd.testing.assert_frame_equal(pd.read_parquet(res.path), df)
     assert store.latest("ltca") == res.version
     # no temporary files left behind
-    assert [p.name for p in (root / "ltca").iterdir()] == [res.path.name]
+    assert [p.name for p in (tmp_store / "ltca").iterdir()] == [res.path.name]
 
 
-def test_same_content_same_version_no_rewrite(root):
+def test_same_content_same_version_no_rewrite(tmp_store):
     first = store.write("ltca", table(), code_version="1")
     mtime = os.stat(first.path).st_mtime_ns
     again = store.write("ltca", table(), code_version="2", run_id="other")
@@ -54,10 +48,10 @@ def test_same_content_same_version_no_rewrite(root):
     assert store.read_info("ltca")["code_version"] == "1"
     other = store.write("ltca", table(offset=1e-9))
     assert other.version != first.version and not other.reused
-    assert len(list((root / "ltca").glob("*.parquet"))) == 2
+    assert len(list((tmp_store / "ltca").glob("*.parquet"))) == 2
 
 
-def test_latest_follows_the_most_recent_write(root):
+def test_latest_follows_the_most_recent_write(tmp_store):
     a = store.write("geo", table())
     b = store.write("geo", table(offset=1.0))
     assert store.latest("geo") == b.version
@@ -66,7 +60,7 @@ def test_latest_follows_the_most_recent_write(root):
     pd.testing.assert_frame_equal(store.load("geo", b.version), table(offset=1.0))
 
 
-def test_manifest_rows(root):
+def test_manifest_rows(tmp_store):
     a = store.write("a", table(), code_version="v1", inputs={"experiment": "e1"}, run_id="run-1")
     store.write("b", table(3), inputs={"a": a.version})
     store.write("a", table())
@@ -78,14 +72,14 @@ def test_manifest_rows(root):
     assert m.loc[0, "code_version"] == "v1" and m.loc[0, "run_id"] == "run-1"
     assert json.loads(m.loc[1, "inputs"]) == {"a": a.version}
     assert pd.Timestamp(m.loc[0, "created_utc"]).tzinfo is not None
-    # the manifest is Parquet itself, paths in it are relative to the store root
-    raw = pd.read_parquet(root / "manifest.parquet")
+    # the manifest is Parquet itself, paths in it are relative to the store tmp_store
+    raw = pd.read_parquet(tmp_store / "manifest.parquet")
     assert raw.loc[0, "path"] == f"a/{a.version}.parquet"
     # plain pandas on the manifest's paths
     pd.testing.assert_frame_equal(pd.read_parquet(m.loc[0, "path"]), table())
 
 
-def test_schema_metadata_units_and_provenance(root):
+def test_schema_metadata_units_and_provenance(tmp_store):
     res = store.write("ltca", table(), code_version="7", inputs={"x": "y"}, run_id="rid",
                       metadata={"note": "paper case"}, units={"position": "1"})
     meta = json.loads(pq.read_schema(res.path).metadata[b"gearcore"])
@@ -105,13 +99,13 @@ def test_column_units_suffixes():
                  "load_n": "N", "k_n_per_m": "N/m"}
 
 
-def test_version_of_predicts_write(root):
+def test_version_of_predicts_write(tmp_store):
     df = table()
     assert store.version_of(df) == store.write("t", df).version
     assert store.version_of(df, metadata={"a": 1}) != store.version_of(df)
 
 
-def test_errors(root):
+def test_errors(tmp_store):
     with pytest.raises(store.StoreError, match="no versions of asset 'missing'"):
         store.load("missing")
     store.write("t", table())
@@ -123,10 +117,10 @@ def test_errors(root):
         store.write("t", {"a": [1]})
 
 
-def test_files_beside_are_immutable(root):
+def test_files_beside_are_immutable(tmp_store):
     res = store.write("tooth_surfaces", table())
     f1 = store.write_file("tooth_surfaces", res.version, "pinion.stl", b"solid a")
-    assert f1.path == root.resolve() / "tooth_surfaces" / res.version / "pinion.stl"
+    assert f1.path == tmp_store.resolve() / "tooth_surfaces" / res.version / "pinion.stl"
     assert not f1.reused
     assert store.write_file("tooth_surfaces", res.version, "pinion.stl", b"solid a").reused
     f3 = store.write_file("tooth_surfaces", res.version, "pinion.stl", b"solid b")
@@ -150,11 +144,11 @@ def _writer(args):
     return worker
 
 
-def test_concurrent_writers_do_not_lose_manifest_rows(root):
+def test_concurrent_writers_do_not_lose_manifest_rows(tmp_store):
     workers, per_worker = 4, 12
     ctx = mp.get_context("spawn")
     with ctx.Pool(workers) as pool:
-        pool.map(_writer, [(str(root), w, per_worker) for w in range(workers)])
+        pool.map(_writer, [(str(tmp_store), w, per_worker) for w in range(workers)])
     m = store.manifest()
     assert len(m) == workers * per_worker
     assert set(m["run_id"]) == {f"w{w}-{i}" for w in range(workers) for i in range(per_worker)}

@@ -1,14 +1,12 @@
 """3D flank surfaces and whole-gear STL meshes (gear_core.surfaces)."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from gear_core import geometry, surfaces
 from gear_core.config import FlankModification, TipRelief, load_experiment
 
-EXPERIMENT = Path(__file__).resolve().parents[1] / "experiments" / "paper_2022" / "gear_set.toml"
+from helpers import EXPERIMENT
 
 
 @pytest.fixture(scope="module")
