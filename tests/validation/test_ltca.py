@@ -1,7 +1,6 @@
 """LTCA checks: load balance, symmetry, agreement with the plain reference contact solver,
 convergence in mesh positions and face slices."""
 
-import dataclasses
 
 import numpy as np
 import pytest
