@@ -283,8 +283,12 @@ class Runner:
         import multiprocessing as mp
 
         chunks = [parts[k::workers] for k in range(workers)]
-        with mp.get_context("spawn").Pool(workers) as pool:
+        pool = mp.get_context("spawn").Pool(workers)
+        try:
             results = pool.map(_partition_worker, chunks)
+        finally:
+            pool.close()          # let the workers exit on their own (terminate() interrupts them)
+            pool.join()
         for ok, checks in results:
             self.failed_checks.extend(checks)
         return all(ok for ok, _ in results)
