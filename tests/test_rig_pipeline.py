@@ -86,4 +86,4 @@ def test_definitions_collect_rig_assets_and_sensor():
 
     keys = {k.to_user_string() for k in defs.resolve_asset_graph().get_all_asset_keys()}
     assert {"rig_recordings", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation"} <= keys
-    assert defs.resolve_sensor_def("rig_recordings_sensor").default_status == dg.DefaultSensorStatus.STOPPED
+    assert defs.resolve_sensor_def("rig_recordings_sensor").default_status == dg.DefaultSensorStatus.RUNNING
