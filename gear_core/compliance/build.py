@@ -257,7 +257,8 @@ def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: 
                 q[col] = q[col] * ratio
             nb_next = fe["neighbour_next_surface"].to_numpy()
             nb_prev = fe["neighbour_prev_surface"].to_numpy()
-        B = face_influence_matrix(q["total"].to_numpy(), q["u_f_m"].to_numpy(), width, int(face_slices))
+        B = face_influence_matrix(q["total"].to_numpy(), q["u_f_m"].to_numpy(), width, int(face_slices),
+                                  tooth_height_m=mem.tip_radius_m - mem.root_radius_m)
         qq = q[["roll_m", *_Q_COLUMNS]].reset_index(drop=True)
         tc.members[name] = MemberCompliance(roll, qq, q["depth_m"].to_numpy(), q["u_f_m"].to_numpy(), B,
                                             nb_next, nb_prev)

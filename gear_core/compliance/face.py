@@ -19,22 +19,32 @@ strain, twisting of the edge strip); this is represented by a symmetric edge fac
     B = S B0 S,  S = diag(sqrt(1 + e_edge (exp(-d_i/l_e))))
 
 with d_i the distance of slice i from the nearer face edge. The decay length lambda and the edge
-parameters are meant to be FE-derived (fitted to a 3D scikit-fem model of the tooth extruded from
-the 2D mesh); that fit is NOT done yet: the values below are provisional (no edge softening,
-lambda = 0.6 u, of the order of the cantilever plate influence width), so edge slices are not
-softer than the middle ones in this version:
+parameters are fitted to the 3D solid FE model of :mod:`.solid` (P2 tetrahedra, tooth + rim
+segment extruded over the face, clamped at the inner radius, free end faces; Weber centre-line
+deflection averaged over each slice) over 8 cases (paper pinion and gear at two rolls, z = 30 and
+40 m = 2 mm b = 20 mm, narrow z = 30 m = 2 b = 3 mm and z = 20 m = 3 b = 5 mm), one dimensionless
+coefficient each, in terms of the tooth height h_t = r_a - r_f (docs/validation/compliance.md,
+"Face coupling vs 3D FE"; tests/validation/test_compliance_face3d.py):
 
-    lambda = c_lambda * u,  u = lever arm from the root circle to the load line on the centre
-    line (u_f of the PE model), l_e = c_edge * u.
+    lambda = C_LAMBDA_H h_t = 0.55 h_t,   edge_factor = 0.2,   l_e = C_EDGE_H h_t = 0.25 h_t.
+
+(The previous provisional rule lambda = 0.6 u_f, no edge factor, gave self terms 1.3-2.2 times the
+3D ones.) Without tooth_height_m the lever-arm rule lambda = C_LAMBDA u (C_LAMBDA = 1.25, the best
+u-based fit, 10 % rms against 3D vs 7 % for the h_t rule), l_e = C_EDGE u and no edge factor
+unless given are used.
+Limits: the 3D far field of a wide face (|z_i - z_j| > 3 h_t) is slightly negative (plate
+anticlastic bending), which a Pasternak foundation cannot give; it is small (< 3 % of the self term).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-# provisional constants (see module docstring): not yet fitted to a 3D model
-C_LAMBDA = 0.6
-EDGE_FACTOR = 0.0
+# fitted to the 3D solid FE (see module docstring)
+C_LAMBDA_H = 0.55
+C_EDGE_H = 0.25
+EDGE_FACTOR = 0.2
+C_LAMBDA = 1.25     # lever-arm rule (no tooth height given)
 C_EDGE = 0.5
 
 
@@ -45,13 +55,21 @@ def slice_centres_m(face_width_m: float, n_slices: int):
 
 
 def face_influence_matrix(q_m2_per_n, lever_arm_m, face_width_m: float, n_slices: int,
-                          c_lambda: float = None, edge_factor: float = None, c_edge: float = None):
-    """B[..., i, j] (m/N) for per-width compliances q (...,) and lever arms u (...,) (see module)."""
-    c_lambda = C_LAMBDA if c_lambda is None else c_lambda
-    edge_factor = EDGE_FACTOR if edge_factor is None else edge_factor
-    c_edge = C_EDGE if c_edge is None else c_edge
+                          c_lambda: float = None, edge_factor: float = None, c_edge: float = None,
+                          tooth_height_m: float | None = None):
+    """B[..., i, j] (m/N) for per-width compliances q (...,) and lever arms u (...,) (see module).
+    With tooth_height_m the length scale is h_t (default rule), otherwise the lever arm u."""
     q = np.asarray(q_m2_per_n, dtype=float)
-    u = np.broadcast_to(np.asarray(lever_arm_m, dtype=float), q.shape)
+    if tooth_height_m is not None:
+        edge_factor = EDGE_FACTOR if edge_factor is None else edge_factor
+        c_lambda = C_LAMBDA_H if c_lambda is None else c_lambda
+        c_edge = C_EDGE_H if c_edge is None else c_edge
+        u = np.broadcast_to(np.asarray(tooth_height_m, dtype=float), q.shape)
+    else:
+        edge_factor = 0.0 if edge_factor is None else edge_factor
+        c_lambda = C_LAMBDA if c_lambda is None else c_lambda
+        c_edge = C_EDGE if c_edge is None else c_edge
+        u = np.broadcast_to(np.asarray(lever_arm_m, dtype=float), q.shape)
     z, dz = slice_centres_m(face_width_m, n_slices)
     lap = np.zeros((n_slices, n_slices))
     idx = np.arange(n_slices - 1)

@@ -1,0 +1,241 @@
+"""3D solid finite-element model of a tooth over the face width (scikit-fem), the reference for the
+face coupling model (:mod:`.face`).
+
+Model
+-----
+* Section: the 2D triangulation of ``n_teeth`` teeth (default 3: the loaded tooth and its two
+  neighbours) on a rim segment down to the same inner radius as the 2D model
+  (:func:`gear_core.compliance.energy.default_inner_radius_m`), made by the 2D mesher of
+  :mod:`.fe` (:func:`gear_core.compliance.fe.mesh_sector`, generated outline: involute, trochoid
+  fillet, root circle).
+* Extrusion: the section is extruded over the face width L into ``n_layers`` equal layers of
+  prisms; each prism is split into 3 tetrahedra by the vertex-index rule (the quadrilateral side
+  faces are cut along the diagonal from the lower-index bottom vertex to the higher-index top
+  vertex, so neighbouring prisms share the same diagonals and the mesh is conforming).
+* Elements: quadratic tetrahedra (ElementVector(ElementTetP2)), isotropic linear elasticity.
+* Supports: clamped on the inner cylinder r = r_int and on the two radial cuts of the segment
+  below the root circle (as fe.py's ``body="sector"``: the cuts stand for the rest of the gear,
+  somewhat too stiff; the 2D counterpart :func:`section_compliance_2d` has the same supports);
+  the two end faces z = +-L/2 are free.
+* Load: a unit normal force along -n (the line-of-action direction of the 2D model) on the loaded
+  (right) flank of the middle tooth, spread semi-elliptically over +-s (s = 0.06 m_n) along the
+  profile around the flank point of roll rho (as fe.py) and uniformly over one face slice
+  z_j - dz/2 .. z_j + dz/2 (N equal slices, layer boundaries on the slice boundaries). The nodal
+  load vector is scaled so that its resultant along the load direction is exactly 1 N.
+* Measured deflection (Weber 1949 centre-line convention, as fe.py's ``total`` and energy.py):
+  the displacement, projected on the load direction, of the point where the load line crosses the
+  tooth centre line (x = 0, y = y_c), averaged over slice i (3 Gauss points in z). The local
+  flattening between the flank and the centre line is left to the contact term, as in 2D.
+* One sparse LU factorisation (scipy.sparse.linalg.splu) serves all N slice loads.
+
+Also :func:`section_compliance_2d`: the plane-strain (or plane-stress) 2D solution on the SAME
+section mesh and supports, so that the 3D uniform-load result can be compared with the 2D per-width
+value of the same body (the consistency property of the face model).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry import Member, involute_point
+from .energy import ComplianceError, default_inner_radius_m, load_geometry
+from .fe import mesh_sector
+
+
+def extrude_tets(p2, t2, z_nodes):
+    """Extrude a triangulation (p2 (2, n), t2 (3, nt)) through the z levels (nl + 1,) into
+    tetrahedra: returns p3 (3, n (nl + 1)), t3 (4, 3 nt nl), positively oriented."""
+    n = p2.shape[1]
+    nl = len(z_nodes) - 1
+    p3 = np.vstack([np.tile(p2, (1, nl + 1)), np.repeat(np.asarray(z_nodes, float), n)[None, :]])
+    tri = np.sort(t2, axis=0)               # a < b < c
+    a, b, c = tri
+    tets = []
+    for k in range(nl):
+        lo, hi = k * n, (k + 1) * n
+        A, B, C = a + hi, b + hi, c + hi
+        a_, b_, c_ = a + lo, b + lo, c + lo
+        tets += [np.stack([a_, b_, c_, C]), np.stack([a_, b_, B, C]), np.stack([a_, A, B, C])]
+    t3 = np.concatenate(tets, axis=1)
+    v = p3[:, t3]
+    d = np.einsum("ij,ij->j", np.cross((v[:, 1] - v[:, 0]).T, (v[:, 2] - v[:, 0]).T).T, v[:, 3] - v[:, 0])
+    neg = d < 0
+    t3[:, neg] = t3[[1, 0, 2, 3]][:, neg]
+    if np.any(np.abs(d) < 1e-30):
+        raise ComplianceError("extrude_tets: degenerate tetrahedron")
+    return p3, t3
+
+
+@dataclass
+class SolidResult:
+    z_m: np.ndarray           # (N,) slice centres from mid-face
+    dz_m: float
+    W: np.ndarray             # (N, N) deflection at slice i per unit load at slice j (m/N)
+    n_elements: int
+    n_dofs: int
+    seconds: float
+
+
+class ToothSolidFE:
+    """Assembled and factorised 3D FE model of ``n_teeth`` teeth of ``member`` over the face width
+    (module docstring). Sizes are in modules: h_tooth (section, teeth), h_flank (loaded flank)."""
+
+    def __init__(self, member: Member, youngs_modulus_pa: float, poisson_ratio: float, face_width_m: float,
+                 n_slices: int, layers_per_slice: int = 1, n_teeth: int = 1, inner_radius_m: float | None = None,
+                 h_tooth: float = 0.2, h_flank: float = 0.1, growth: float = 0.5):
+        from scipy.sparse.linalg import splu
+        from skfem import Basis, ElementTetP2, ElementVector, MeshTet, asm
+        from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+        t0 = time.perf_counter()
+        if n_slices < 1 or layers_per_slice < 1:
+            raise ComplianceError(f"n_slices and layers_per_slice must be >= 1, got {n_slices}, {layers_per_slice}")
+        m = member.module_m
+        self.member, self.L, self.N = member, float(face_width_m), int(n_slices)
+        r_int = default_inner_radius_m(member) if inner_radius_m is None else inner_radius_m
+        sm = mesh_sector(member, n_teeth, r_int, h_tooth=h_tooth * m, h_flank=h_flank * m, growth=growth)
+        self.section = sm
+        nl = self.N * int(layers_per_slice)
+        self.z_levels = np.linspace(-self.L / 2, self.L / 2, nl + 1)
+        p3, t3 = extrude_tets(sm.p, sm.t, self.z_levels)
+        mesh = MeshTet(p3, t3)
+        self.mesh = mesh
+        self.basis = Basis(mesh, ElementVector(ElementTetP2()), intorder=2)   # exact for P2 stiffness
+        lam, mu = lame_parameters(youngs_modulus_pa, poisson_ratio)
+        K = asm(linear_elasticity(lam, mu), self.basis)
+        bf = mesh.boundary_facets()
+        fc = mesh.p[:, mesh.facets[:, bf]].mean(axis=1)
+        fr = np.hypot(fc[0], fc[1])
+        half = n_teeth * math.pi / member.teeth
+        on_cut = (np.abs(np.abs(np.arctan2(fc[0], fc[1])) - half) < 1e-6) & (fr < member.root_radius_m * (1 - 1e-6))
+        clamped = bf[(fr < r_int * (1 + 1e-7)) | on_cut]
+        self.n_teeth = n_teeth
+        self.D = self.basis.get_dofs(clamped).all()
+        if self.D.size == 0:
+            raise ComplianceError("ToothSolidFE: no clamped dofs on the inner cylinder")
+        self.I = np.setdiff1d(np.arange(self.basis.N), self.D)
+        self.lu = splu(K[self.I][:, self.I].tocsc(), permc_spec="MMD_AT_PLUS_A")
+        # loaded flank facets of the middle tooth (tooth on +y): not on the end faces
+        ang = np.arctan2(fc[0], fc[1])
+        fp = mesh.p[:, mesh.facets[:, bf]]
+        flat_z = np.ptp(fp[2], axis=0) > 1e-12 * self.L
+        side = (ang > 0) & (ang < math.pi / member.teeth) & (fr > member.root_radius_m) & flat_z
+        self.flank_facets = bf[side]
+        self.flank_zc = fc[2, side]
+        self.setup_seconds = time.perf_counter() - t0
+
+    @property
+    def n_dofs(self):
+        return int(self.basis.N)
+
+    def slice_centres(self):
+        dz = self.L / self.N
+        return (np.arange(self.N) - (self.N - 1) / 2) * dz, dz
+
+    def load_vectors(self, roll_m: float, half_width_m: float | None = None):
+        """(ndof, N) nodal loads: unit normal force on each face slice at roll rho (module docstring)."""
+        from skfem import FacetBasis, LinearForm
+        s = 0.06 * self.member.module_m if half_width_m is None else half_width_m
+        x0, y0, nx, ny = (float(v) for v in involute_point(self.member, roll_m))
+        zc, dz = self.slice_centres()
+
+        @LinearForm
+        def trac(v, w):
+            d = np.hypot(w.x[0] - x0, w.x[1] - y0)
+            shape = np.sqrt(np.clip(1 - (d / s) ** 2, 0, None)) * 2 / (math.pi * s)
+            return shape / dz * (-nx * v[0] - ny * v[1])
+
+        F = np.zeros((self.basis.N, self.N))
+        # rigid unit translations in x and y (P2 Lagrange: 1 at every node and edge dof)
+        ux, uy = np.zeros(self.basis.N), np.zeros(self.basis.N)
+        comp = self.basis.split_indices()
+        ux[comp[0]] = 1.0
+        uy[comp[1]] = 1.0
+        for j in range(self.N):
+            sel = np.abs(self.flank_zc - zc[j]) < dz / 2
+            fb = FacetBasis(self.mesh, self.basis.elem, facets=self.flank_facets[sel], intorder=8)
+            f = trac.assemble(fb)
+            res = -nx * (f @ ux) - ny * (f @ uy)       # resultant along the load direction
+            F[:, j] = f / res
+        return F
+
+    def influence(self, roll_m: float) -> SolidResult:
+        """W[i, j] (m/N): centre-line deflection along the load at slice i (average over the slice)
+        per unit normal force on slice j, at roll rho."""
+        t0 = time.perf_counter()
+        geo = load_geometry(self.member, np.array([roll_m]))
+        fx, fy, yc = float(geo["fx"][0]), float(geo["fy"][0]), float(geo["y_c"][0])
+        F = self.load_vectors(roll_m)
+        U = np.zeros_like(F)
+        U[self.I] = self.lu.solve(np.ascontiguousarray(F[self.I]))
+        zc, dz = self.slice_centres()
+        g = np.array([-math.sqrt(0.6), 0.0, math.sqrt(0.6)])
+        gw = np.array([5, 8, 5]) / 18
+        zz = (zc[:, None] + 0.5 * dz * g[None, :]).ravel()
+        pts = np.array([np.zeros_like(zz), np.full_like(zz, yc), zz])
+        P = self.basis.probes(pts)
+        ux = np.asarray(P @ U)                 # (3 * npts, N): probes return x, y, z blocks
+        npt = zz.size
+        w = fx * ux[:npt] + fy * ux[npt:2 * npt]
+        W = (w.reshape(self.N, 3, self.N) * gw[None, :, None]).sum(axis=1)
+        return SolidResult(zc, dz, W, int(self.mesh.t.shape[1]), self.n_dofs,
+                           self.setup_seconds + time.perf_counter() - t0)
+
+
+def section_compliance_2d(solid: ToothSolidFE, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
+                          plane: str = "strain"):
+    """Per-width centre-line compliance q (m^2/N) of the SAME section mesh and supports in 2D
+    (P2 triangles, plane strain or stress, load as fe.py): the 2D counterpart of the 3D model."""
+    from scipy.sparse.linalg import splu
+    from skfem import Basis, ElementTriP2, ElementVector, FacetBasis, LinearForm, MeshTri, asm
+    from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+    mem = solid.member
+    sm = solid.section
+    mesh = MeshTri(sm.p, sm.t)
+    basis = Basis(mesh, ElementVector(ElementTriP2()))
+    lam, mu = lame_parameters(youngs_modulus_pa, poisson_ratio)
+    if plane == "stress":
+        lam = 2 * lam * mu / (lam + 2 * mu)
+    elif plane != "strain":
+        raise ComplianceError(f"plane must be 'strain' or 'stress', got {plane!r}")
+    K = asm(linear_elasticity(lam, mu), basis)
+    bf = mesh.boundary_facets()
+    fc = mesh.p[:, mesh.facets[:, bf]].mean(axis=1)
+    fr = np.hypot(*fc)
+    half = solid.n_teeth * math.pi / mem.teeth
+    on_cut = (np.abs(np.abs(np.arctan2(fc[0], fc[1])) - half) < 1e-6) & (fr < mem.root_radius_m * (1 - 1e-6))
+    D = basis.get_dofs(bf[(fr < sm.r_int * (1 + 1e-7)) | on_cut]).all()
+    I = np.setdiff1d(np.arange(basis.N), D)
+    lu = splu(K[I][:, I].tocsc())
+    ang = np.arctan2(fc[0], fc[1])
+    flank = bf[(ang > 0) & (ang < math.pi / mem.teeth) & (fr > mem.root_radius_m)]
+    fb = FacetBasis(mesh, basis.elem, facets=flank, intorder=8)
+    s = 0.06 * mem.module_m
+    out = []
+    for rho in np.atleast_1d(roll_m):
+        x0, y0, nx, ny = (float(v) for v in involute_point(mem, rho))
+
+        @LinearForm
+        def trac(v, w):
+            d = np.hypot(w.x[0] - x0, w.x[1] - y0)
+            return np.sqrt(np.clip(1 - (d / s) ** 2, 0, None)) * 2 / (math.pi * s) * (-nx * v[0] - ny * v[1])
+
+        f = trac.assemble(fb)
+        ux, uy = np.zeros(basis.N), np.zeros(basis.N)
+        comp = basis.split_indices()
+        ux[comp[0]] = 1.0
+        uy[comp[1]] = 1.0
+        res = -nx * (f @ ux) - ny * (f @ uy)
+        f = f / res
+        u = np.zeros(basis.N)
+        u[I] = lu.solve(f[I])
+        geo = load_geometry(mem, np.array([rho]))
+        P = basis.probes(np.array([[0.0], [float(geo["y_c"][0])]]))
+        uu = np.asarray(P @ u).ravel()
+        out.append(float(geo["fx"][0]) * uu[0] + float(geo["fy"][0]) * uu[1])
+    return np.array(out)
