@@ -243,7 +243,8 @@ def test_two_workers_share_one_study(problem, tmp_path):
     trials = study.get_trials()
     assert sorted(t.number for t in trials) == list(range(120))
     assert all(t.state == TrialState.COMPLETE for t in trials)
-    assert len({t.user_attrs["worker"] for t in trials}) == 2
+    # the sampler's trials ran in the two worker processes; the local polish runs after them
+    assert len({t.user_attrs["worker"] for t in trials if not t.user_attrs.get("polish")}) == 2
 
 
 KILLED_SCRIPT = textwrap.dedent("""

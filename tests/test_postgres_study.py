@@ -67,7 +67,7 @@ def test_two_workers_on_one_postgres_study_lose_and_duplicate_nothing(pg_url):
     numbers = sorted(t.number for t in trials)
     assert numbers == list(range(n)), "trial numbers must be 0..N-1, each exactly once"
     assert all(t.state == TrialState.COMPLETE for t in trials)
-    workers = {t.user_attrs["worker"] for t in trials}
+    workers = {t.user_attrs["worker"] for t in trials if not t.user_attrs.get("polish")}   # polish: main process
     assert len(workers) == 2, f"both worker processes must have run trials, got {workers}"
     assert fresh.best_value <= min(t.value for t in trials)
     # running again resumes: nothing to add, nothing duplicated

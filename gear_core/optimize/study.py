@@ -275,19 +275,66 @@ def run_study(problem: Problem, *, mode: str = "single", sampler: str = "nsga2",
     remaining = n_trials - done
     if remaining <= 0:
         return study
+    # the last trials of a weighted-sum study polish the sampler's best by a local pattern search
+    polish = polish_budget(n_trials) if mode == "single" else 0
+    global_left = max(0, n_trials - polish - done)
     bar = _progress(n_trials, done, f"{mode}/{sampler}", show_progress)
+    callbacks = [lambda s, t: bar.update(1)] if bar is not None else []
     try:
-        if workers == 1:
-            callbacks = [lambda s, t: bar.update(1)] if bar is not None else []
-            study.optimize(make_objective(problem, mode), n_trials=remaining,
+        if global_left and workers == 1:
+            study.optimize(make_objective(problem, mode), n_trials=global_left,
                            catch=(_TrialFailed,), callbacks=callbacks, gc_after_trial=False)
-        else:
-            _run_workers(problem, name, url, mode, sampler, seeds, population_size, remaining,
+        elif global_left:
+            _run_workers(problem, name, url, mode, sampler, seeds, population_size, global_left,
                          study, bar)
+        left = n_trials - _finished(study.get_trials(deepcopy=False))
+        if left > 0:
+            left = _polish(study, problem, left, callbacks)
+        if left > 0:   # the polish converged early: the sampler has the rest
+            study.optimize(make_objective(problem, mode), n_trials=left, catch=(_TrialFailed,),
+                           callbacks=callbacks, gc_after_trial=False)
     finally:
         if bar is not None:
             bar.close()
     return study
+
+
+def polish_budget(n_trials: int) -> int:
+    """Trials kept for the local polish of a weighted-sum study: a tenth, at most 200."""
+    return min(n_trials // 10, 200)
+
+
+def _polish(study: optuna.Study, problem: Problem, budget: int, callbacks) -> int:
+    """Pattern search around the best trial on the design grid: the neighbours C_a +- one step and
+    L_a +- up to five length steps are enqueued as trials (points already tried are skipped); the
+    search moves to a better point when one is found and stops when a neighbourhood has nothing
+    new or the budget is spent; returns the budget left. The GA finds the valley, this finds its floor: the PPLTE
+    landscape of tip relief has sharp valleys in L_a that a population-based sampler straddles.
+    """
+    space = problem.space
+    objective = make_objective(problem, "single")
+    while budget > 0:
+        best = best_trial(study)
+        if best is None:
+            return budget
+        ca0 = int(best.params["tip_relief_amount_um"])
+        la0 = space.la_index(float(best.params["tip_relief_length_mm"]))
+        tried = {(int(t.params.get("tip_relief_amount_um", -1)), space.la_index(float(t.params.get("tip_relief_length_mm", 0.0))))
+                 for t in study.get_trials(deepcopy=False) if t.params}
+        first, last = space.la_indices()[0], space.la_indices()[-1]
+        new = [(ca, la) for ca in (ca0, ca0 - space.ca_step, ca0 + space.ca_step)
+               for la in sorted(range(la0 - 5, la0 + 6), key=lambda i: abs(i - la0))
+               if space.ca_low <= ca <= space.ca_high and first <= la <= last and (ca, la) not in tried]
+        if not new:
+            return budget
+        new = new[:budget]
+        for ca, la in new:
+            study.enqueue_trial({"tip_relief_amount_um": ca, "tip_relief_length_mm": round(la * space.la_step, 10)},
+                                user_attrs={"polish": True})
+        study.optimize(objective, n_trials=len(new), catch=(_TrialFailed,), callbacks=callbacks,
+                       gc_after_trial=False)
+        budget -= len(new)
+    return budget
 
 
 def _split(n: int, workers: int) -> list[int]:
