@@ -26,11 +26,17 @@ deflection averaged over each slice) over 8 cases (paper pinion and gear at two 
 coefficient each, in terms of the tooth height h_t = r_a - r_f (docs/validation/compliance.md,
 "Face coupling vs 3D FE"; tests/validation/test_compliance_face3d.py):
 
-    lambda = C_LAMBDA_H h_t = 0.55 h_t,   edge_factor = 0.2,   l_e = C_EDGE_H h_t = 0.25 h_t.
+    lambda = C_LAMBDA_H h_t = 0.45 h_t,   edge_factor = 0 (l_e = C_EDGE_H h_t if one is given).
+
+The 3D model under a UNIFORM load shows edge slices as stiff as the middle ones (edge/mid 0.97-1.03)
+while a load on the end slice alone deflects it 1.6-1.9 times the mid-face self term; the free
+edge of the Pasternak model (w' = 0) already gives most of that (0.77-0.87 of the 3D ratio). The
+best fit with an edge factor (0.55 h_t, 0.2, 0.25 h_t: 7 % rms instead of 10 %) makes the uniformly
+loaded edges ~10 % softer than the 3D model and the mesh stiffness 5 % lower, so it is not used.
 
 (The previous provisional rule lambda = 0.6 u_f, no edge factor, gave self terms 1.3-2.2 times the
 3D ones.) Without tooth_height_m the lever-arm rule lambda = C_LAMBDA u (C_LAMBDA = 1.25, the best
-u-based fit, 10 % rms against 3D vs 7 % for the h_t rule), l_e = C_EDGE u and no edge factor
+u-based fit, 10.5 % rms against 3D vs 9.6 % for the h_t rule), l_e = C_EDGE u and no edge factor
 unless given are used.
 Limits: the 3D far field of a wide face (|z_i - z_j| > 3 h_t) is slightly negative (plate
 anticlastic bending), which a Pasternak foundation cannot give; it is small (< 3 % of the self term).
@@ -41,9 +47,9 @@ from __future__ import annotations
 import numpy as np
 
 # fitted to the 3D solid FE (see module docstring)
-C_LAMBDA_H = 0.55
+C_LAMBDA_H = 0.45
 C_EDGE_H = 0.25
-EDGE_FACTOR = 0.2
+EDGE_FACTOR = 0.0
 C_LAMBDA = 1.25     # lever-arm rule (no tooth height given)
 C_EDGE = 0.5
 
