@@ -3,7 +3,7 @@
 ltca_converged           every LTCA case converged (solver iterations reported, finite PPLTE);
                          the load balance and PPLTE > 0 are ``ltca_physics`` in assets/contact.py.
 dynamics_steady_state    every speed of dynamic_response reached a periodic steady state
-                         (``converged`` column).
+                         (``converged`` column); WARN for at most 1 percent of the points.
 rig_rejected             recordings rejected by the import (files in ``<rig folder>/rejected/``
                          with their ``.error.txt`` note): WARN when any.
 optimum_in_bounds        the optimum's C_a and L_a lie inside the [optimization] bounds, and its
@@ -63,12 +63,17 @@ def ltca_converged(ltca: pd.DataFrame) -> dg.AssetCheckResult:
 
 
 @dg.asset_check(asset="dynamic_response", description="Every design, condition, direction and "
-                "speed of the sweep reached a periodic steady state (column `converged`).")
+                "speed of the sweep reached a periodic steady state (column `converged`). A few "
+                "points (at most 1 percent) without one are a warning: with loss of contact the "
+                "response near the jumps can be quasi-periodic or chaotic (Kahraman & Singh 1990), "
+                "and the RMS there is a time average; more than that is an error.")
 def dynamics_steady_state(dynamic_response: pd.DataFrame) -> dg.AssetCheckResult:
     conv = dynamic_response["converged"].astype(bool)
     bad = dynamic_response.loc[~conv]
     cols = [c for c in ("design", "condition", "direction", "speed_rpm") if c in bad]
-    return dg.AssetCheckResult(passed=bool(conv.all()), metadata={
+    few = (~conv).mean() <= 0.01
+    return dg.AssetCheckResult(passed=bool(conv.all()), severity=dg.AssetCheckSeverity.WARN if few
+                               else dg.AssetCheckSeverity.ERROR, metadata={
         "points": len(dynamic_response), "not_converged": int((~conv).sum()),
         "not_converged_points": _md(bad[cols].head(50))})
 
