@@ -19,7 +19,9 @@ approach follows in closed form from the load balance,
 
     d = (F_n + sum_k 1' C_k^-1 g_k) / (sum_k 1' C_k^-1 1),   F_k = C_k^-1 (d 1 - g_k),
 
-over the active points of every pair k. All mesh positions (and, in ``evaluate``, all assembly
+over the active points of every pair k (with the rim coupling, a small system per position for
+the pair totals, see ``_solve_fixed_blocks``). Points the deflections cannot reach are dropped and
+the pairs and face slices left are packed; all mesh positions (and, in ``evaluate``, all assembly
 conditions) are solved together as one batch.
 
 Mesh stiffness (DESIGN.md section 3): secant K = F_n / (LTE - STE), split over the pairs as
@@ -30,7 +32,6 @@ dynamic model is exactly the LTE.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
