@@ -228,7 +228,7 @@ def build_tooth_compliance(pair: Pair, youngs_modulus_pa: float, poisson_ratio: 
     thickness, and the fitted foundation formula): tests/validation/test_compliance_pe_fe.py.
     The FE is the 2D elasticity solution and is mesh converged (< 2 %), so it is the reference;
     the PE gives the smooth roll dependence and the split into components. Single pair stiffness
-    vs ISO 6336-1 method B: tests/validation/test_compliance_iso.py (docs/validation/compliance.md).
+    vs ISO 6336-1 method B: tests/validation/test_compliance_iso.py (VALIDATION.md, section 5).
     Methods 'fe' and 'pe_fe' also tabulate the rim coupling between neighbouring teeth
     (:meth:`ToothCompliance.neighbour_coupling`).
     Common face: width min(b1, b2), both centred on the same mid-face; N equal slices.

@@ -23,7 +23,7 @@ parameters are fitted to the 3D solid FE model of :mod:`.solid` (P2 tetrahedra, 
 segment extruded over the face, clamped at the inner radius, free end faces; Weber centre-line
 deflection averaged over each slice) over 8 cases (paper pinion and gear at two rolls, z = 30 and
 40 m = 2 mm b = 20 mm, narrow z = 30 m = 2 b = 3 mm and z = 20 m = 3 b = 5 mm), one dimensionless
-coefficient each, in terms of the tooth height h_t = r_a - r_f (docs/validation/compliance.md,
+coefficient each, in terms of the tooth height h_t = r_a - r_f (VALIDATION.md, section 5,
 "Face coupling vs 3D FE"; tests/validation/test_compliance_face3d.py):
 
     lambda = C_LAMBDA_H h_t = 0.45 h_t,   edge_factor = 0 (l_e = C_EDGE_H h_t if one is given).
