@@ -42,7 +42,7 @@ def plain_loop(members, design):
     out = []
     for name, m in members.items():
         mod = getattr(design, name)
-        p = surfaces.right_profile(m, N_PROFILE)
+        p = geometry.generate_flank(m, N_PROFILE)
         rho_s = geometry.relief_start_roll_m(m, mod) if mod.tip_relief is not None else 0.0
         b, h = m.face_width_m, 1e-9
         rows = []
