@@ -181,24 +181,7 @@ def mesh_sector(member: Member, n_teeth: int = 9, r_int: float | None = None, h_
         bpts = np.insert(bpts, np.array(missing) + 1, mids, axis=0)
     else:
         raise MeshError(f"mesh_sector: {len(missing)} boundary segments not recovered by the triangulation")
-    # orientation and quality
-    v = allp[t]
-    area = 0.5 * ((v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1]))
-    t = np.where(area[:, None] < 0, t[:, [0, 2, 1]], t)
-    v = allp[t]
-    ang = []
-    for k in range(3):
-        e1 = v[:, (k + 1) % 3] - v[:, k]
-        e2 = v[:, (k + 2) % 3] - v[:, k]
-        cosang = np.sum(e1 * e2, axis=1) / (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1))
-        ang.append(np.degrees(np.arccos(np.clip(cosang, -1, 1))))
-    min_angle = float(np.min(ang))
-    if min_angle < 5.0:
-        raise MeshError(f"mesh_sector: minimum angle {min_angle:.1f} deg is too small")
-    used = np.unique(t)
-    remap = -np.ones(allp.shape[0], dtype=int)
-    remap[used] = np.arange(used.size)
-    return SectorMesh(allp[used].T.copy(), remap[t].T.copy(), r_int, min_angle, bpts.T.copy())
+    return _finish_mesh(allp, t, r_int, bpts)
 
 
 def _size_function(member: Member, h_t: float, h_fl: float, growth: float, grade: float = 0.8,
