@@ -108,7 +108,7 @@ def test_superposed_separation_matches_the_3d_search(paper, design):
         fast = tca.superposed_separation(base, pair, exp.designs[design])
         exact = tca.separation(pair, exp.designs[design], cond, grid)
         near = np.isfinite(exact.gap_m) & (exact.gap_m - exact.ste_m[:, None, None] < 2e-6)
-        diff = np.abs(fast.gap_m - exact.gap_m)
+        diff = np.where(near, np.abs(np.where(near, fast.gap_m, 0.0) - np.where(near, exact.gap_m, 0.0)), 0.0)
         assert diff[near & ~exact.corner].max() < 0.025e-6     # flank contacts
         assert diff[near & exact.corner].max(initial=0) < 0.05e-6   # tip-corner contacts
         assert np.abs(fast.ste_m - exact.ste_m).max() < 1e-9
