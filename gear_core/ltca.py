@@ -184,7 +184,7 @@ class ContactModel:
         self.grid: MeshGrid = mesh_grid(pair, settings.positions, settings.face_slices)
         self._base: dict[tuple, Separation] = {}
         self._tables: dict[str, tuple] = {}
-        self._single: float | None = None
+        self._deflection_scale: float | None = None
 
     @classmethod
     def from_experiment(cls, exp: Experiment, compliance: ToothCompliance | None = None) -> "ContactModel":
@@ -277,19 +277,19 @@ class ContactModel:
             return None
         return M
 
-    def _estimates(self):
+    def deflection_scale_m(self) -> float:
         """Approach of one pair at mid-path carrying the whole load evenly over the face
         (structure and contact): the scale of the deflections, used for the first active set
         and for dropping points the deflections cannot reach."""
-        if self._single is None:
+        if self._deflection_scale is None:
             mid = 0.5 * (self.pair.start_roll_m + self.pair.end_roll_m)
             mid2 = self.pair.line_of_action_length_m - mid
             n = self.grid.face_m.size
             B = self.structure_blocks("pinion", mid) + self.structure_blocks("gear", mid2)
             radius = np.full((1, 1, n), mid * mid2 / (mid + mid2))
             H, _ = self._contact_fn(radius)(np.full((1, 1, n), self.force_n / n))
-            self._single = self.force_n / np.linalg.solve(B + H[0, 0], np.ones(n)).sum()
-        return self._single
+            self._deflection_scale = self.force_n / np.linalg.solve(B + H[0, 0], np.ones(n)).sum()
+        return self._deflection_scale
 
     def _contact_fn(self, radius_m, slices=None):
         """Load-dependent half-space blocks H(b) (Hertz half-widths from the slice loads), for all
@@ -324,18 +324,18 @@ class ContactModel:
     def solve_batch(self, gap, roll1, roll2, corner, force_n) -> LoadedState:
         """Loaded contact at a batch of positions (arrays [b, pairs, slices]).
 
-        Points farther from the first contact than three single-pair approaches plus 1 um are
+        Points farther from the first contact than three deflection scales plus 1 um are
         dropped and the pairs left are packed; afterwards every dropped point is checked to stay
         open under the final approach, and the solve is repeated without dropping if one does not.
         """
-        single = self._estimates()
+        scale = self.deflection_scale_m()
         rows = np.arange(gap.shape[0])[:, None]
-        for cutoff in (3 * single + 1e-6, np.inf):
+        for cutoff in (3 * scale + 1e-6, np.inf):
             pruned, packed, order, slices = pack_pairs(gap, cutoff)
             sub = lambda a: np.take_along_axis(a[rows, order], slices, axis=2)   # noqa: E731
             bending, radius, coupling = self._blocks(packed, sub(roll1), sub(roll2), sub(corner), slices,
                                                      self.grid.pair_offset[order])
-            st = solve_loaded_contact(packed, bending, self._contact_fn(radius, slices), force_n, band_m=single,
+            st = solve_loaded_contact(packed, bending, self._contact_fn(radius, slices), force_n, band_m=scale,
                                       coupling_m_per_n=coupling)
             dropped = np.isfinite(gap) & ~np.isfinite(pruned)
             if not (dropped & (gap <= st.lte_m[:, None, None])).any():
