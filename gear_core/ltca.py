@@ -32,6 +32,7 @@ dynamic model is exactly the LTE.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 
@@ -525,6 +526,7 @@ def cached_compliance(exp: Experiment, pair: Pair | None = None, store_root=None
     hit = rows[[json.loads(i).get("macro_geometry") == key for i in rows["inputs"]]] if len(rows) else rows
     if len(hit):
         return ToothCompliance.from_frame(store.load("tooth_compliance", hit["version"].iloc[-1], store_root=store_root))
+    logging.getLogger("gearcore").info("building the tooth compliance of this macro-geometry (once; cached in the store)")
     comp = build_tooth_compliance(pair, exp.material.youngs_modulus_pa, exp.material.poisson_ratio, exp.ltca.face_slices)
     store.write("tooth_compliance", comp.to_frame(), inputs={"macro_geometry": key},
                 code_version=COMPLIANCE_CODE_VERSION, store_root=store_root)

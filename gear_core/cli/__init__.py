@@ -49,7 +49,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _log_stages() -> None:
+    """Long stages log one line each on stderr (stdout stays the summary or the JSON object)."""
+    import logging
+
+    log = logging.getLogger("gearcore")
+    if not log.handlers:
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("gearcore: %(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+
+
 def main(argv=None) -> int:
+    _log_stages()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -3,6 +3,8 @@ table (ltca_lte), the sweeps of every design / condition and the tables the pipe
 
 from __future__ import annotations
 
+import logging
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -14,6 +16,8 @@ from .errors import DynamicsError
 from .excitation import fourier_fit_error
 from .parameters import blank_inertia_kgm2, equivalent_mass_kg
 from .sweep import simulate_sweeps, sweep_summary
+
+log = logging.getLogger("gearcore")
 
 
 @dataclass
@@ -160,16 +164,23 @@ def _ltca_tables(exp, designs, conditions):
         if c not in exp.conditions:
             raise DynamicsError(f"{exp.source}: condition {c!r} does not exist "
                                 f"(conditions: {', '.join(exp.conditions)})")
-    model = ltca.ContactModel.from_experiment(exp)
-    frames = [model.analyse(exp.designs[d], exp.conditions[c], d, c).lte for d in designs for c in conditions]
+    model = ltca.ContactModel.from_experiment(exp, ltca.cached_compliance(exp))
+    frames = []
+    for d in designs:
+        for c in conditions:
+            log.info("LTCA of design %s under %s", d, c)
+            frames.append(model.analyse(exp.designs[d], exp.conditions[c], d, c).lte)
     return pd.concat(frames, ignore_index=True)
 
 
 def result_for_experiment(exp, designs=None, conditions=None, **kwargs) -> DynamicsResult:
-    """Runs the LTCA for the designs / conditions and then :func:`response_for_experiment`."""
+    """Runs the LTCA for the designs / conditions (tooth compliance from the store's cache) and
+    then :func:`response_for_experiment`."""
     designs = list(exp.designs) if designs is None else list(designs)
     conditions = list(exp.conditions) if conditions is None else list(conditions)
-    return response_for_experiment(exp, _ltca_tables(exp, designs, conditions), **kwargs)
+    table = _ltca_tables(exp, designs, conditions)
+    log.info("speed sweep of %d design(s) x %d condition(s), up and down", len(designs), len(conditions))
+    return response_for_experiment(exp, table, **kwargs)
 
 
 def acceleration_harmonics_for_experiment(exp, designs=None, conditions=("ideal",), direction="up",
