@@ -410,10 +410,26 @@ class ToothFE:
         return u
 
     def probe(self, u, x, y):
-        """Displacement (2, n) at points (x, y)."""
-        x, y = np.atleast_1d(x), np.atleast_1d(y)
-        P = self.basis.probes(np.array([x, y]))
+        """Displacement (2, n) at points (x, y). A point just outside the polygonal mesh (a flank
+        point near the tip corner, where the mesh boundary cuts the curved outline) is moved
+        towards the gear axis in steps of 0.1 % of its radius until it lies inside (at most 2 %)."""
+        x, y = np.atleast_1d(np.asarray(x, dtype=float)), np.atleast_1d(np.asarray(y, dtype=float))
+        try:
+            P = self.basis.probes(np.array([x, y]))
+        except ValueError:
+            pts = np.array([self._inside(xi, yi) for xi, yi in zip(x, y)]).T
+            P = self.basis.probes(pts)
         return np.asarray(P @ u).reshape(2, x.size)
+
+    def _inside(self, x: float, y: float):
+        for k in range(21):
+            f = 1.0 - 1e-3 * k
+            try:
+                self.basis.probes(np.array([[x * f], [y * f]]))
+                return x * f, y * f
+            except ValueError:
+                continue
+        raise ComplianceError(f"FE probe point ({x * 1e3:.4f}, {y * 1e3:.4f}) mm lies outside the tooth mesh")
 
 
 def tooth_compliance_fe(member: Member, youngs_modulus_pa: float, poisson_ratio: float, roll_m,
