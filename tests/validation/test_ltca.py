@@ -115,3 +115,27 @@ def test_rim_coupling_solve_matches_the_full_matrix_reference():
     free = ltca.solve_loaded_contact(gap[None], blocks[None],
                                      lambda f: (np.zeros((1, pairs, n, n)), np.ones_like(f)), force)
     assert free.lte_m[0] < fast.lte_m[0] - 1e-9
+
+
+def test_another_pair_profile_shifted_and_heavily_loaded():
+    """Not the paper's pair: m = 2 mm, 23 / 41 teeth with profile shifts +0.2 / -0.1 at a
+    non-standard centre distance, 18 mm face, 385 N/mm: the compliance builds, the load balance
+    holds, and the loaded TE is of the order of the load over the ISO mesh stiffness."""
+    import tomllib
+
+    from gear_core.config import parse_experiment
+
+    data = tomllib.load(open(PAPER, "rb"))
+    data["rack"]["module_mm"] = 2.0
+    data["pinion"].update(teeth=23, face_width_mm=20.0, profile_shift=0.2)
+    data["gear"].update(teeth=41, face_width_mm=18.0, profile_shift=-0.1)
+    data["assembly"]["center_distance_mm"] = 64.2
+    data["operating"]["pinion_torque_nmm"] = 150000.0
+    data["ltca"] = {"positions": 32, "face_slices": 15}
+    exp = parse_experiment(data, "other-pair")
+    model = ltca.ContactModel.from_experiment(exp)
+    res = model.analyse(exp.designs["original"], exp.conditions["vertical"])
+    assert res.summary["load_balance_error"] < 1e-9
+    # c_gamma_alpha of ISO 6336 is about 20 N/(mm um): LTE ~ F_n / (20 b) within a factor 2
+    expected = model.force_n / (20e9 * 18e-3)
+    assert 0.5 * expected < res.summary["mean_lte_um"] * 1e-6 < 2.0 * expected
