@@ -4,7 +4,7 @@
 import re
 from pathlib import Path
 
-from gear_core.cli import build_parser
+from gear_core.cli import commands
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = [*ROOT.glob("gear_core/**/*.py"), *ROOT.glob("pipelines/**/*.py"), *ROOT.glob("docs/*.md"),
@@ -29,8 +29,7 @@ def test_every_cited_document_exists():
 
 def test_command_line_page_lists_every_command_and_links_existing_sections():
     page = (ROOT / "docs" / "command_line.md").read_text()
-    commands = [name for name in build_parser()._subparsers._group_actions[0].choices]
-    absent = [c for c in commands if f"`gearcore {c} " not in page]
+    absent = [c for c in commands() if f"`gearcore {c} " not in page]
     assert not absent, f"docs/command_line.md misses {absent}"
     for doc, section in re.findall(r"\]\((\w+\.md)#([\w-]+)\)", page):
         headings = re.findall(r"^#+ (.+)$", (ROOT / "docs" / doc).read_text(), re.M)

@@ -42,11 +42,23 @@ def build_parser() -> argparse.ArgumentParser:
         description="Spur gear micro-geometry: geometry, contact analysis, optimisation, dynamics, test rig.",
     )
     parser.add_argument("--version", action="version", version=f"gearcore {ver}")
+    _add_commands(parser)
+    return parser
+
+
+def commands() -> list[str]:
+    """The names of the `gearcore` commands, in the order of ``gearcore --help``."""
+    return list(_add_commands(argparse.ArgumentParser()).choices)
+
+
+def _add_commands(parser: argparse.ArgumentParser):
+    """Adds the commands of the modules of :data:`MODULES` to ``parser``; returns the action that
+    holds them (``choices``: command name -> its parser)."""
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for module in available_modules():
         module.register(sub)
-    return parser
+    return sub
 
 
 def _log_stages() -> None:
