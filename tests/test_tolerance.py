@@ -17,7 +17,7 @@ from gear_core.config import ConfigError, Design, load_experiment, parse_experim
 from gear_core.geometry import pair_from_experiment, relief_start_roll_m
 from gear_core.tca import mesh_grid
 from gear_core.tca.pitch import pair_offsets_m, repeat_cycles
-from gear_core.tolerance import ToleranceModel, analyse
+from gear_core.tolerance import ToleranceModel, analyse, has_tolerances
 from gear_core.tolerance.design import member_modification, sample_design
 from gear_core.tolerance.inputs import sample_inputs, tolerance_variables
 from gear_core.tolerance.pitch import flank_positions, single_pitch_tolerance_um
@@ -263,3 +263,16 @@ def test_cli_json(tmp_path):
     assert set(out["max_contact_pressure_mpa"]) == {"p95", "max"}
     assert isinstance(out["edge_contact_share"], float) and "horizontal_misalignment_deg" in out["sensitivity"]
     assert load_experiment(path).tolerances.samples == 256
+
+
+def test_has_tolerances_is_whether_the_file_has_the_table():
+    without = parse_experiment({k: v for k, v in PAPER.items() if k != "tolerances"}, "case.toml")
+    assert has_tolerances(experiment()) and not has_tolerances(without)
+
+
+def test_cli_refuses_a_file_without_tolerances(tmp_path):
+    text = EXPERIMENT.read_text()
+    path = tmp_path / "case.toml"
+    path.write_text(text[:text.index("\n[tolerances]")])
+    res = run_cli("tolerance", path, "--design", "original", store=tmp_path / "store")
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "no [tolerances] table" in res.stderr

@@ -41,7 +41,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from .. import cache
-    from ..tolerance import analyse
+    from ..config import ConfigError
+    from ..tolerance import analyse, has_tolerances
     from ..tolerance.analysis import SENSITIVITY_SAMPLES
 
     exp = common.load(args)
@@ -53,6 +54,8 @@ def run(args) -> int:
         raise ValueError(f"--sensitivity-samples must be >= 0, got {args.sensitivity_samples}")
     if args.design not in exp.designs:
         raise ValueError(f"{exp.source}: --design: no design {args.design!r} (designs: {', '.join(exp.designs)})")
+    if not has_tolerances(exp):
+        raise ConfigError(f"{exp.source}: tolerances: the file has no [tolerances] table: nothing to analyse")
     sens = SENSITIVITY_SAMPLES if args.sensitivity_samples is None else args.sensitivity_samples
     result = analyse(exp, args.design, cache.cached_compliance(exp), args.samples, args.seed, sens)
     return common.emit(args, {"experiment": exp.meta.name, **result.payload()}, _human)

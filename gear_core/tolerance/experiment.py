@@ -9,6 +9,13 @@ from .analysis import SENSITIVITY_SAMPLES, ToleranceResult, analyse_design
 from .monte_carlo import ToleranceModel
 
 
+def has_tolerances(exp: Experiment) -> bool:
+    """Whether the file has a ``[tolerances]`` table. Without one there is nothing to analyse (every
+    deviation defaults to none): ``gearcore tolerance`` refuses the file and the tolerance assets are
+    empty."""
+    return "tolerances" in exp.model_fields_set
+
+
 def design_of(exp: Experiment, name: str):
     if name not in exp.designs:
         raise ValueError(f"{exp.source}: --design: no design {name!r} (designs: {', '.join(exp.designs)})")

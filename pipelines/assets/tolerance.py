@@ -19,7 +19,7 @@ import pandas as pd
 from gear_core import cache
 from gear_core import store as gear_store
 from gear_core.compliance import ToothCompliance
-from gear_core.tolerance import ToleranceModel, analyse
+from gear_core.tolerance import ToleranceModel, analyse, has_tolerances
 from gear_core.tolerance.figures import pplte_distribution_png
 from gear_core.tolerance.robust import TOLERANCE_CODE_VERSION
 
@@ -54,7 +54,7 @@ def tolerance(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame,
               robust_optimum_design: pd.DataFrame, experiments: ExperimentResource, store: StoreResource):
     name = context.partition_key
     exp = analysed(experiments.load(name), optimum_design, robust_optimum_design)
-    if "tolerances" not in exp.model_fields_set:
+    if not has_tolerances(exp):
         context.log.info("no [tolerances] table in the experiment file: nothing to analyse")
         for out in ("tolerance_analysis", "tolerance_samples", "tolerance_sensitivity"):
             yield versioned(pd.DataFrame({"design": pd.Series(dtype=str)}), {"applies": "no [tolerances] table"}, out)
