@@ -38,6 +38,12 @@ def versioned(df: pd.DataFrame, metadata: dict | None = None, output_name: str =
                      metadata=metadata or {})
 
 
+def table_outs(descriptions: dict[str, str]) -> dict[str, dg.AssetOut]:
+    """The outputs of a multi-asset whose every output is a table this IO manager stores: one
+    AssetOut (kinds pandas, parquet) per name, with its description."""
+    return {name: dg.AssetOut(kinds={"pandas", "parquet"}, description=text) for name, text in descriptions.items()}
+
+
 def _step(context) -> tuple[str, str] | None:
     try:
         step = context.step_context

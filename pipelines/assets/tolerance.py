@@ -25,30 +25,29 @@ from gear_core.tolerance.robust import TOLERANCE_CODE_VERSION
 
 from ..designs import analysed
 from ..experiments import PARTITIONS, ExperimentResource, part_deps
-from ..io_manager import versioned
+from ..io_manager import table_outs, versioned
 from ..metadata import figures, md_table
 from ..resources import StoreResource
 
 GROUP = "tolerance"
 CODE_VERSION = f"tolerance-{TOLERANCE_CODE_VERSION}/contact-{cache.CONTACT_CODE_VERSION}"
-_OUT = {"code_version": CODE_VERSION, "kinds": {"pandas", "parquet"}}
 
 
 @dg.multi_asset(
-    group_name=GROUP, partitions_def=PARTITIONS,
+    group_name=GROUP, code_version=CODE_VERSION, partitions_def=PARTITIONS,
     deps=part_deps("gear_pair", "designs", "operating", "ltca", "optimization", "tolerances"),
-    outs={
-        "tolerance_analysis": dg.AssetOut(**_OUT, description=(
+    outs=table_outs({
+        "tolerance_analysis": (
             "Monte Carlo LTCA over [tolerances] (gear_core.tolerance.analyse, as `gearcore tolerance`) of "
             "every analysed design on the same samples: one row per (design, quantity, statistic) with "
             "its value (PPLTE mean, std, P50, P95, max; contact pressure; contact ratio; edge-contact "
-            "share). Figure: the PPLTE distribution of every design. Empty without [tolerances].")),
-        "tolerance_samples": dg.AssetOut(**_OUT, description=(
+            "share). Figure: the PPLTE distribution of every design. Empty without [tolerances]."),
+        "tolerance_samples": (
             "One row per design and Monte Carlo sample: the deviations drawn (key units) and the "
-            "sample's LTCA figures.")),
-        "tolerance_sensitivity": dg.AssetOut(**_OUT, description=(
-            "First-order and total Sobol indices of the PPLTE per design and tolerance.")),
-    },
+            "sample's LTCA figures."),
+        "tolerance_sensitivity": (
+            "First-order and total Sobol indices of the PPLTE per design and tolerance."),
+    }),
 )
 def tolerance(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame, optimum_design: pd.DataFrame,
               robust_optimum_design: pd.DataFrame, experiments: ExperimentResource, store: StoreResource):
