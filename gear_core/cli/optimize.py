@@ -16,17 +16,16 @@ evaluator, pplte, base {design, objective, pplte_um}, improvement_percent.<cond>
 elapsed_s, optimum_toml, note, grid (with --grid)."""
 
 
+DESCRIPTION = """Optimise the tip relief (amount C_a, length L_a) of the [optimization] table of FILE:
+the objective of [optimization] objective (eq. (1) at the design load by default; the base design
+scores the sum of the weights) with NSGA-II and TPE, the optimum the best feasible trial of both (as
+in make run), and the NSGA-II Pareto front over [optimization] pareto_objectives. The studies are
+resumable: the same command continues them."""
+
+
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "optimize", help="tip-relief optimisation (weighted PPLTE, NSGA-II / TPE, Pareto front)",
-        description="Optimise the tip relief (amount C_a, length L_a) of the [optimization] table "
-                    "of FILE: the objective of [optimization] objective (eq. (1) at the design load by "
-                    "default; the base design scores the sum of the weights) with NSGA-II and TPE, the "
-                    "optimum the best feasible trial of both (as in make run), and the NSGA-II Pareto "
-                    "front over [optimization] pareto_objectives. The studies are resumable: the same "
-                    "command continues them.",
-        epilog=EPILOG,
-    )
+    p = subparsers.add_parser("optimize", description=DESCRIPTION, epilog=EPILOG,
+                              help="tip-relief optimisation (weighted PPLTE, NSGA-II / TPE, Pareto front)")
     common.add_experiment(p)
     p.add_argument("--trials", type=int, default=None, help="trials per study (default: optimization.trials)")
     p.add_argument("--seed", type=int, default=None, help="sampler seed (default: optimization.seed)")
@@ -116,14 +115,15 @@ torques, at the design's L_a), pplte_by_length_um.<cond> (2D list, lengths by to
 figures (with --figures DIR: PNG paths)."""
 
 
+HARRIS_DESCRIPTION = """The PPLTE of a design's tip relief family over the torque: relief amount x
+torque at the design's relief length, and relief length x torque at its amount, every condition (the
+LTCA; the compliance is built once). Amounts: the [optimization] range; torques: [operating]
+torque_sweep_nmm, else a tenth to three times the design torque."""
+
+
 def register_harris(subparsers) -> None:
-    p = subparsers.add_parser(
-        "harris", help="Harris map: PPLTE over relief amount (and length) x torque, per condition",
-        description="The PPLTE of a design's tip relief family over the torque: relief amount x torque "
-                    "at the design's relief length, and relief length x torque at its amount, every "
-                    "condition (the LTCA; the compliance is built once). Amounts: the [optimization] "
-                    "range; torques: [operating] torque_sweep_nmm, else a tenth to three times the design "
-                    "torque.", epilog=HARRIS_EPILOG)
+    p = subparsers.add_parser("harris", description=HARRIS_DESCRIPTION, epilog=HARRIS_EPILOG,
+                              help="Harris map: PPLTE over relief amount (and length) x torque, per condition")
     common.add_experiment(p)
     p.add_argument("--design", default=None, help="design to draw the map around (default: optimum, else the "
                                                   "first design with a tip relief)")
