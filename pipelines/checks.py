@@ -127,22 +127,25 @@ def natural_frequency_rows(dynamic_summary: pd.DataFrame, exp) -> list[dict]:
     return rows
 
 
-@dg.asset_check(asset="ltca", partitions_def=PARTITIONS, description=f"Paper comparison (warning only): PPLTE "
-                f"of the base design within a factor {PPLTE_FACTOR:g} of the paper's Table 3 under every condition.")
-def paper_pplte_band(context: dg.AssetCheckExecutionContext, ltca: pd.DataFrame,
-                     experiments: ExperimentResource) -> dg.AssetCheckResult:
-    exp = experiments.load(context.partition_key)
-    return _paper_band(exp, pplte_band_rows, ltca, "ratio",
-                       {"band": f"paper / {PPLTE_FACTOR:g} .. paper x {PPLTE_FACTOR:g}"})
+def _paper_check(name: str, asset: str, rows_of, number: str, band: dict, description: str):
+    """A WARN check of ``asset`` against the paper (:func:`_paper_band` of its table)."""
+    @dg.asset_check(name=name, asset=asset, partitions_def=PARTITIONS, description=description)
+    def check(context: dg.AssetCheckExecutionContext, table: pd.DataFrame,
+              experiments: ExperimentResource) -> dg.AssetCheckResult:
+        return _paper_band(experiments.load(context.partition_key), rows_of, table, number, band)
+    return check
 
 
-@dg.asset_check(asset="dynamic_summary", partitions_def=PARTITIONS, description=f"Paper comparison (warning "
-                f"only): natural frequency of the base design within {NATURAL_FREQUENCY_BAND:.0%} of the paper's.")
-def paper_natural_frequency(context: dg.AssetCheckExecutionContext, dynamic_summary: pd.DataFrame,
-                            experiments: ExperimentResource) -> dg.AssetCheckResult:
-    exp = experiments.load(context.partition_key)
-    return _paper_band(exp, natural_frequency_rows, dynamic_summary, "difference_percent",
-                       {"band_percent": 100 * NATURAL_FREQUENCY_BAND})
+paper_pplte_band = _paper_check(
+    "paper_pplte_band", "ltca", pplte_band_rows, "ratio",
+    {"band": f"paper / {PPLTE_FACTOR:g} .. paper x {PPLTE_FACTOR:g}"},
+    f"Paper comparison (warning only): PPLTE of the base design within a factor {PPLTE_FACTOR:g} of the paper's "
+    "Table 3 under every condition.")
+paper_natural_frequency = _paper_check(
+    "paper_natural_frequency", "dynamic_summary", natural_frequency_rows, "difference_percent",
+    {"band_percent": 100 * NATURAL_FREQUENCY_BAND},
+    f"Paper comparison (warning only): natural frequency of the base design within {NATURAL_FREQUENCY_BAND:.0%} "
+    "of the paper's.")
 
 
 def provenance_problems(lineage: pd.DataFrame, experiment: str, current: dict[str, str]) -> pd.DataFrame:

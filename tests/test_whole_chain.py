@@ -50,6 +50,13 @@ def test_report_provenance_check_passed_for_both(chain):
     assert {p for p, _ in runs} == set(NAMES) and all(passed for _, passed in runs)
 
 
+def test_paper_comparison_checks_warn_for_both(chain):
+    for check in ("ltca:paper_pplte_band", "dynamic_summary:paper_natural_frequency"):
+        runs = [(p, severity) for c, p, _, severity in chain.checks if c == check]
+        assert {p for p, _ in runs} == set(NAMES), check
+        assert all(severity == dg.AssetCheckSeverity.WARN for _, severity in runs), check
+
+
 def test_cross_experiment_table_lists_both(chain):
     summary = store.load("experiment_summary", store_root=chain.store)
     assert set(summary["experiment"]) == set(NAMES)
