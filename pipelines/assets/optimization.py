@@ -84,17 +84,24 @@ def _settings(exp, config: OptimizationConfig):
     return trials, seed, (config.storage or None)
 
 
+def _study_asset(study: str, kinds: set[str], description: str):
+    """The decorator of an asset that runs an Optuna study of the objective: op tag
+    ``gearcore/study`` = ``study``, kinds pandas, parquet, optuna and ``kinds``; it reads the parts of
+    the file the objective may read and the tooth compliance."""
+    return dg.asset(group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", *kinds},
+                    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"],
+                    op_tags={STUDY_TAG: study}, description=description)
+
+
 def _png(store: StoreResource, asset: str, df: pd.DataFrame, name: str, data: bytes, experiment: str):
     return store.write_file(asset, gear_store.version_of(df), f"{name}.png", data, experiment).path
 
 
-@dg.asset(
-    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna"}, partitions_def=PARTITIONS,
-    deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"], op_tags={STUDY_TAG: "objective_grid"},
-    description="Ground truth of the tip-relief optimisation: eq. (1) (weighted PPLTE, the base "
-                "design scores the sum of the weights) at every C_a step x every L_a grid point "
-                "(26 x 151 = 3926 designs for the paper), one row per (design point, condition). "
-                "Evaluations are kept per objective in the store, so a killed run resumes.",
+@_study_asset(
+    "objective_grid", set(),
+    "Ground truth of the tip-relief optimisation: eq. (1) (weighted PPLTE, the base design scores the sum of the "
+    "weights) at every C_a step x every L_a grid point (26 x 151 = 3926 designs for the paper), one row per "
+    "(design point, condition). Evaluations are kept per objective in the store, so a killed run resumes.",
 )
 def objective_grid(context: dg.AssetExecutionContext, config: OptimizationConfig,
                    experiments: ExperimentResource, store: StoreResource) -> dg.Output:
@@ -119,13 +126,11 @@ def objective_grid(context: dg.AssetExecutionContext, config: OptimizationConfig
     })
 
 
-@dg.asset(
-    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", "png"},
-    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"],
-    op_tags={STUDY_TAG: "weighted_sum"},
-    description="Weighted-sum tip-relief study (paper eq. 1) with NSGA-II (a GA, like the paper) "
-                "and TPE: every trial, one row per (trial, condition), with the running best. "
-                "Resumable Optuna study; the grid's evaluations are reused.",
+@_study_asset(
+    "weighted_sum", {"png"},
+    "Weighted-sum tip-relief study (paper eq. 1) with NSGA-II (a GA, like the paper) and TPE: every trial, "
+    "one row per (trial, condition), with the running best. Resumable Optuna study; the grid's evaluations "
+    "are reused.",
 )
 def optimization_study(context: dg.AssetExecutionContext, config: OptimizationConfig, objective_grid: pd.DataFrame,
                        experiments: ExperimentResource, store: StoreResource) -> dg.Output:
@@ -168,12 +173,10 @@ def optimization_study(context: dg.AssetExecutionContext, config: OptimizationCo
     return versioned(df, meta)
 
 
-@dg.asset(
-    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", "png"},
-    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"],
-    op_tags={STUDY_TAG: "pareto"},
-    description="Multi-objective NSGA-II over the PPLTEs of the weighted conditions: the Pareto "
-                "front (constraint-aware), one row per (front point, condition).",
+@_study_asset(
+    "pareto", {"png"},
+    "Multi-objective NSGA-II over the PPLTEs of the weighted conditions: the Pareto front (constraint-aware), "
+    "one row per (front point, condition).",
 )
 def pareto_front(context: dg.AssetExecutionContext, config: OptimizationConfig, objective_grid: pd.DataFrame,
                  experiments: ExperimentResource, store: StoreResource) -> dg.Output:
@@ -218,15 +221,13 @@ def optimum_design(context: dg.AssetExecutionContext, optimization_study: pd.Dat
     })
 
 
-@dg.asset(
-    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", "stl"},
-    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"],
-    op_tags={STUDY_TAG: "robust"},
-    description="The robust optimum (gear_core.tolerance.robust.robust_optimum: `[optimization] objective = "
-                "\"robust\"`, the P95 of the PPLTE over the [tolerances] samples, common random numbers, "
-                "[tolerances] trials) as design `robust_optimum`, one row per member, with its STL meshes; "
-                "the later stages analyse it beside `optimum`. Empty when the file has no tolerance of "
-                "non-zero width (the robust objective has nothing to integrate over).",
+@_study_asset(
+    "robust", {"stl"},
+    "The robust optimum (gear_core.tolerance.robust.robust_optimum: `[optimization] objective = \"robust\"`, "
+    "the P95 of the PPLTE over the [tolerances] samples, common random numbers, [tolerances] trials) as "
+    "design `robust_optimum`, one row per member, with its STL meshes; the later stages analyse it beside "
+    "`optimum`. Empty when the file has no tolerance of non-zero width (the robust objective has nothing to "
+    "integrate over).",
 )
 def robust_optimum_design(context: dg.AssetExecutionContext, config: OptimizationConfig,
                           experiments: ExperimentResource, store: StoreResource) -> dg.Output:
