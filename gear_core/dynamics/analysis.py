@@ -94,6 +94,8 @@ def dynamics_for_experiment(exp, lte_table: pd.DataFrame, *, designs=None, condi
     base = exp.base_design_name()
     summ = sweep_summary(sweep.response, base)
     summ["natural_frequency_tangent_hz"] = tangent_natural_frequencies_hz(lte_table, summ, par)
+    summ["mean_mesh_stiffness_n_per_m"] = [float(np.mean(cases[(d, c)][1]))     # [dynamics] stiffness
+                                           for d, c in zip(summ.design, summ.condition)]
     return DynamicsResult(sweep.response, summ, sweep.harmonics, fidelity_table(cases, exp.dynamics.harmonics),
                           sweep.histories, par, sweep.bearings, bearing_summary(sweep.bearings, base))
 

@@ -8,7 +8,10 @@ condition (one ContactModel: the tooth compliance and the unloaded separations a
 and shared over the torques, ``ContactModel.at_force``) and then the dynamic analysis of
 :func:`~gear_core.dynamics.analysis.dynamics_for_experiment` with the experiment at that torque
 (the force, and in the lateral-torsional model the load-dependent bearing stiffness, follow it).
-At the design torque every row equals the single-torque analysis exactly.
+At the design torque every row equals the single-torque analysis exactly, so that analysis, when
+it is already at hand (the ``summary`` and ``bearings`` of
+:func:`~gear_core.dynamics.analysis.dynamics_for_experiment`: the assets ``dynamic_summary`` and
+``bearing_response``), is taken for the design torque instead of being run again.
 
 The torques (:func:`load_torques_nmm`), in this order of precedence: the ``torques_nmm`` given;
 the torques of ``[[operating.load_spectrum]]``; three torques of ``[operating] torque_sweep_nmm``
@@ -28,7 +31,8 @@ from .. import ltca
 from ..ltca.sweep import torque_force_n
 from .analysis import dynamics_for_experiment
 from .errors import DynamicsError
-from .experiment import ltca_table
+from .experiment import gear_set_parameters, ltca_table
+from .summary import bearing_summary
 
 log = logging.getLogger("gearcore")
 
@@ -61,7 +65,7 @@ def at_torque(exp, torque_nmm: float):
 
 
 def dynamics_over_load(exp, designs=None, torques_nmm=None, *, conditions=None, compliance_of=None,
-                       model=None, **settings) -> pd.DataFrame:
+                       model=None, design_summary=None, design_bearings=None, **settings) -> pd.DataFrame:
     """Tidy table, one row per design, condition and pinion torque (columns :data:`COLUMNS`, and
     with the lateral-torsional model ``<bearing>_seat_peak_rms_mps2`` and
     ``<bearing>_seat_peak_speed_rpm`` per bearing seat): the mean mesh stiffness of the LTCA at
@@ -73,8 +77,10 @@ def dynamics_over_load(exp, designs=None, torques_nmm=None, *, conditions=None, 
     designs, conditions: names (default all); torques_nmm: pinion torques in N mm (default
     :func:`load_torques_nmm`; the rule is in ``table.attrs['torque_rule']``); compliance_of: exp ->
     ToothCompliance (e.g. ``gear_core.cache.cached_compliance``); model: a ContactModel of exp's
-    pair to reuse; settings: as :func:`dynamics_for_experiment` (e.g. ``directions``,
-    ``contact_loss``).
+    pair to reuse; design_summary, design_bearings: the ``summary`` and ``bearings`` tables of
+    :func:`dynamics_for_experiment` of exp with the same settings (assets ``dynamic_summary``,
+    ``bearing_response``), taken for the rows at the design torque instead of a second sweep;
+    settings: as :func:`dynamics_for_experiment` (e.g. ``directions``, ``contact_loss``).
     """
     designs = list(exp.designs) if designs is None else list(designs)
     conditions = list(exp.conditions) if conditions is None else list(conditions)
@@ -91,11 +97,14 @@ def dynamics_over_load(exp, designs=None, torques_nmm=None, *, conditions=None, 
     reference = base if base in designs else designs[0]
     frames = []
     for k, torque in enumerate(torques_nmm):
+        if design_summary is not None and torque == exp.operating.pinion_torque_nmm:
+            frames.append(_design_torque_rows(exp, designs, conditions, design_summary, design_bearings))
+            continue
         log.info("dynamics over load: torque %d of %d, %.4g N mm", k + 1, len(torques_nmm), torque)
         exp_t = at_torque(exp, torque)
         lte = ltca_table(exp_t, designs, conditions, model=model.at_force(torque_force_n(model, torque)))
         res = dynamics_for_experiment(exp_t, lte, history_at_peak=False, **settings)
-        frames.append(_torque_rows(res, torque))
+        frames.append(_torque_rows(res.summary, res.bearing_summary, res.parameters.force_n, torque))
     out = pd.concat(frames, ignore_index=True)
     ref = out[out.design == reference].set_index(["condition", "pinion_torque_nmm"])["peak_rms_acceleration_mps2"]
     ref_peak = np.array([ref.get((c, t), np.nan) for c, t in zip(out.condition, out.pinion_torque_nmm)])
@@ -107,14 +116,22 @@ def dynamics_over_load(exp, designs=None, torques_nmm=None, *, conditions=None, 
     return out
 
 
-def _torque_rows(res, torque_nmm: float) -> pd.DataFrame:
-    """The summary rows of one torque's analysis, with its mean stiffness and bearing-seat peaks."""
-    s = res.summary.copy()
+def _design_torque_rows(exp, designs, conditions, summary: pd.DataFrame, bearings) -> pd.DataFrame:
+    """The rows at the design torque from the single-torque analysis already at hand."""
+    summary = summary[summary.design.isin(designs) & summary.condition.isin(conditions)].reset_index(drop=True)
+    missing = sorted({(d, c) for d in designs for c in conditions} - set(zip(summary.design, summary.condition)))
+    if missing:
+        raise DynamicsError(f"{exp.source}: the dynamic summary of the design torque has no row for (design, "
+                            f"condition) {missing}")
+    seats = bearing_summary(bearings) if bearings is not None else pd.DataFrame()
+    return _torque_rows(summary, seats, gear_set_parameters(exp).force_n, exp.operating.pinion_torque_nmm)
+
+
+def _torque_rows(summary: pd.DataFrame, seats: pd.DataFrame, force_n: float, torque_nmm: float) -> pd.DataFrame:
+    """The summary rows of one torque's analysis, with its force and bearing-seat peaks."""
+    s = summary.copy()
     s.insert(2, "pinion_torque_nmm", torque_nmm)
-    s["force_n"] = res.parameters.force_n
-    k = res.fidelity.set_index(["design", "condition"])["stiffness_mean_n_per_m"]
-    s["mean_mesh_stiffness_n_per_m"] = [float(k[(d, c)]) for d, c in zip(s.design, s.condition)]
-    seats = res.bearing_summary
+    s["force_n"] = force_n
     for b, g in (seats.groupby("bearing", sort=False) if not seats.empty else ()):
         g = g.set_index(["design", "condition"])
         s[f"{b}_seat_peak_rms_mps2"] = [float(g.peak_rms_acceleration_mps2[(d, c)]) for d, c in zip(s.design, s.condition)]

@@ -36,7 +36,9 @@ from ..metadata import figures, md_table
 from ..resources import StoreResource
 
 GROUP = "dynamics"
-CODE_VERSION = "dynamics-2"     # 2: one sweep for every table, design optimum from optimum_ltca_lte
+# 2: one sweep for every table, design optimum from optimum_ltca_lte; 3: the summary gives the mean
+# mesh stiffness, the over-load table takes its design-torque rows from it
+CODE_VERSION = "dynamics-3"
 #: what the analysis reads: the sweep and model ([dynamics]), blanks and material, torque, the band
 #: of the harmonics ([rig] band_hz) and the base design of the improvement ([optimization])
 PARTS = ("gear_pair", "operating", "dynamics", "rig", "optimization")
@@ -130,16 +132,18 @@ def modal(context: dg.AssetExecutionContext, ltca_lte: pd.DataFrame, optimum_ltc
     description="The speed sweep of every analysed design (the file's, `optimum`, `robust_optimum`) and "
                 "condition at several pinion torques (gear_core.dynamics.dynamics_over_load, as `gearcore "
                 "dynamics --torques-nmm`): the [[operating.load_spectrum]] torques, else three of "
-                "torque_sweep_nmm, else a third of, once and twice the design torque. One row per design, "
-                "condition and torque: natural frequency, peak RMS acceleration and its speed, the peak over "
-                "the base design's at the same torque; figure: peak RMS against torque.",
+                "torque_sweep_nmm, else a third of, once and twice the design torque (its rows are those of "
+                "dynamic_summary, not a second sweep). One row per design, condition and torque: natural "
+                "frequency, peak RMS acceleration and its speed, the peak over the base design's at the same "
+                "torque; figure: peak RMS against torque.",
 )
 def dynamics_over_load(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame,
                        optimum_design: pd.DataFrame, robust_optimum_design: pd.DataFrame,
+                       dynamic_summary: pd.DataFrame, bearing_response: pd.DataFrame,
                        experiments: ExperimentResource, store: StoreResource) -> dg.Output:
     exp = analysed(experiments.load(context.partition_key), optimum_design, robust_optimum_design)
     model = ltca.ContactModel.from_experiment(exp, ToothCompliance.from_frame(tooth_compliance))
-    table = D.dynamics_over_load(exp, model=model)
+    table = D.dynamics_over_load(exp, model=model, design_summary=dynamic_summary, design_bearings=bearing_response)
     context.log.info(f"dynamics over load: {table['design'].nunique()} designs x "
                      f"{table['pinion_torque_nmm'].nunique()} torques ({table.attrs.get('torque_rule')})")
     path = store.write_figure("dynamics_over_load", gear_store.version_of(table), "peak_rms_over_torque",

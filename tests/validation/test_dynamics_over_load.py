@@ -6,6 +6,7 @@ import json
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from gear_core import dynamics as D
@@ -138,3 +139,18 @@ def test_lateral_torsional_adds_the_bearing_seat_peaks_and_the_bearings_follow_t
     k_low, k_design = (np.array(D.gear_set_parameters(D.over_load.at_torque(lt, t)).structure.bearing_stiffness_n_per_m)
                        for t in torques[:2])
     np.testing.assert_allclose(k_low / k_design, (torques[0] / torques[1]) ** (1 / 3), rtol=1e-9)
+
+
+def test_the_design_torque_rows_taken_from_the_single_sweep_equal_the_computed_ones(over_load):
+    """Given the single-torque analysis (what the assets dynamic_summary and bearing_response hold),
+    the over-load table takes its design-torque rows from it instead of a second sweep: the whole
+    table is the one that sweeps every torque, to the last bit."""
+    exp, model, torques, table = over_load
+    lte = D.ltca_table(exp, list(exp.designs), ["ideal"], model=model)
+    single = D.dynamics_for_experiment(exp, lte, directions=("up",), history_at_peak=False)
+    reused = D.dynamics_over_load(exp, torques_nmm=torques, model=model, directions=("up",),
+                                  design_summary=single.summary, design_bearings=single.bearings)
+    pd.testing.assert_frame_equal(reused, table)
+    with pytest.raises(D.DynamicsError, match="no row for"):
+        D.dynamics_over_load(exp, torques_nmm=[exp.operating.pinion_torque_nmm], model=model,
+                             design_summary=single.summary[single.summary.design == "original"])
