@@ -16,7 +16,8 @@ report_inputs_consistent  ERROR: every artefact the report was built from, and e
                           were made from, belongs to the report's experiment and was computed from
                           the current content of each part of its file.
 
-The paper's numbers come from gear_core.report.paper_value (its one table of them).
+The paper bands and their rows are gear_core.report.bands (pplte_band_rows, natural_frequency_rows,
+built on the report's paper_comparison); the checks only turn them into results.
 """
 
 import math
@@ -32,27 +33,18 @@ from .experiments import PARTITIONS, PARTS, ExperimentResource, part_key
 from .metadata import md_table, recorded_version, store_name
 from .resources import StoreResource
 
-PPLTE_FACTOR = 2.0
-NATURAL_FREQUENCY_BAND = 0.20
-
 
 def _paper_band(exp, rows_of, table: pd.DataFrame, number: str, meta: dict) -> dg.AssetCheckResult:
-    """WARN unless every condition's row of ``rows_of(table, exp)`` is ``inside`` the band; the
-    table and each condition's ``number`` in the metadata. Passed, with nothing compared, when
-    ``exp`` is not the paper's gear set."""
+    """WARN unless every condition's row of ``rows_of(table, base design)`` (gear_core.report.bands)
+    is ``inside`` the band; the table and each condition's ``number`` in the metadata. Passed, with
+    nothing compared, when ``exp`` is not the paper's gear set."""
     if not R.is_paper_pair(exp):
         return dg.AssetCheckResult(passed=True, severity=dg.AssetCheckSeverity.WARN,
                                    metadata={"applies": "no: not the paper's gear set, nothing to compare"})
-    rows = rows_of(table, exp)
-    df = pd.DataFrame(rows)
-    meta = {**meta, "table": md_table(df), **{f"{number}/{r['condition']}": r[number] for r in rows}}
+    df = rows_of(table, exp.base_design_name())
+    meta = {**meta, "table": md_table(df), **{f"{number}/{c}": float(v) for c, v in zip(df["condition"], df[number])}}
     return dg.AssetCheckResult(passed=bool(len(df)) and bool(df["inside"].all()),
                                severity=dg.AssetCheckSeverity.WARN, metadata=meta)
-
-
-def _base_rows(df: pd.DataFrame, exp):
-    """The rows of the base design (the paper's original design) of a per-design table."""
-    return df[df["design"] == exp.base_design_name()].itertuples(index=False)
 
 
 @dg.asset_check(asset="ltca", partitions_def=PARTITIONS, description="Every LTCA case converged: finite PPLTE "
@@ -105,28 +97,6 @@ def optimum_in_bounds(context: dg.AssetCheckExecutionContext, optimum_design: pd
     return dg.AssetCheckResult(passed=bool(v["passed"]), metadata=meta)
 
 
-def pplte_band_rows(ltca: pd.DataFrame, exp) -> list[dict]:
-    """Per condition: the PPLTE of the base design against the paper's original design (Table 3)."""
-    rows = []
-    for r in _base_rows(ltca, exp):
-        ref = R.paper_value("pplte_original", r.condition)
-        ratio = float(r.pplte_um) / ref
-        rows.append({"condition": r.condition, "ours_um": float(r.pplte_um), "paper_um": ref, "ratio": ratio,
-                     "inside": 1.0 / PPLTE_FACTOR <= ratio <= PPLTE_FACTOR})
-    return rows
-
-
-def natural_frequency_rows(dynamic_summary: pd.DataFrame, exp) -> list[dict]:
-    """Per condition: the natural frequency of the base design against the paper's original's."""
-    rows = []
-    for r in _base_rows(dynamic_summary, exp):
-        ref = R.paper_value("natural_frequency_original", r.condition)
-        diff = (float(r.natural_frequency_hz) - ref) / ref
-        rows.append({"condition": r.condition, "ours_hz": float(r.natural_frequency_hz), "paper_hz": ref,
-                     "difference_percent": 100 * diff, "inside": abs(diff) <= NATURAL_FREQUENCY_BAND})
-    return rows
-
-
 def _paper_check(name: str, asset: str, rows_of, number: str, band: dict, description: str):
     """A WARN check of ``asset`` against the paper (:func:`_paper_band` of its table)."""
     @dg.asset_check(name=name, asset=asset, partitions_def=PARTITIONS, description=description)
@@ -137,15 +107,15 @@ def _paper_check(name: str, asset: str, rows_of, number: str, band: dict, descri
 
 
 paper_pplte_band = _paper_check(
-    "paper_pplte_band", "ltca", pplte_band_rows, "ratio",
-    {"band": f"paper / {PPLTE_FACTOR:g} .. paper x {PPLTE_FACTOR:g}"},
-    f"Paper comparison (warning only): PPLTE of the base design within a factor {PPLTE_FACTOR:g} of the paper's "
+    "paper_pplte_band", "ltca", R.pplte_band_rows, "ratio",
+    {"band": f"paper / {R.PPLTE_FACTOR:g} .. paper x {R.PPLTE_FACTOR:g}"},
+    f"Paper comparison (warning only): PPLTE of the base design within a factor {R.PPLTE_FACTOR:g} of the paper's "
     "Table 3 under every condition.")
 paper_natural_frequency = _paper_check(
-    "paper_natural_frequency", "dynamic_summary", natural_frequency_rows, "difference_percent",
-    {"band_percent": 100 * NATURAL_FREQUENCY_BAND},
-    f"Paper comparison (warning only): natural frequency of the base design within {NATURAL_FREQUENCY_BAND:.0%} "
-    "of the paper's.")
+    "paper_natural_frequency", "dynamic_summary", R.natural_frequency_rows, "difference_percent",
+    {"band_percent": R.NATURAL_FREQUENCY_BAND_PERCENT},
+    f"Paper comparison (warning only): natural frequency of the base design within "
+    f"{R.NATURAL_FREQUENCY_BAND_PERCENT:g}% of the paper's.")
 
 
 def provenance_problems(lineage: pd.DataFrame, experiment: str, current: dict[str, str]) -> pd.DataFrame:

@@ -129,14 +129,14 @@ def test_paper_checks_compare_the_base_design_whatever_its_name(tmp_path):
     """The paper bands read the base design of the file ([optimization] base_design), not a design
     called `original`."""
     from gear_core.config import load_experiment
+    from gear_core.report import natural_frequency_rows, pplte_band_rows
     from helpers import experiment_with
-    from pipelines.checks import natural_frequency_rows, pplte_band_rows
 
     exp = load_experiment(experiment_with(tmp_path, ("[designs.original]", "[designs.baseline]"),
                                           ('base_design = "original"', 'base_design = "baseline"')))
     conditions = ["ideal", "horizontal", "vertical"]
     table = pd.DataFrame({"design": ["baseline"] * 3 + ["original"] * 3, "condition": conditions * 2,
                           "pplte_um": [0.5, 0.6, 0.7, 50.0, 50.0, 50.0], "natural_frequency_hz": [8000.0] * 6})
-    rows = pplte_band_rows(table, exp)
-    assert [r["condition"] for r in rows] == conditions and [r["ours_um"] for r in rows] == [0.5, 0.6, 0.7]
-    assert [r["ours_hz"] for r in natural_frequency_rows(table, exp)] == [8000.0] * 3
+    rows = pplte_band_rows(table, exp.base_design_name())
+    assert list(rows["condition"]) == conditions and list(rows["ours_um"]) == [0.5, 0.6, 0.7]
+    assert list(natural_frequency_rows(table, exp.base_design_name())["ours_hz"]) == [8000.0] * 3

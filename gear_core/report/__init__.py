@@ -21,12 +21,14 @@ from pathlib import Path
 
 import pandas as pd
 
+from .bands import NATURAL_FREQUENCY_BAND_PERCENT, PPLTE_FACTOR, natural_frequency_rows, pplte_band_rows
 from .html import REPORT_NAME, SECTIONS, figure_section, table_html, write_report
 from .paper import (COMPARISON_COLUMNS, OPTIMUM_DESIGNS, PAPER, design_table, is_paper_pair, paper_comparison,
                     paper_table, paper_value)
 
 __all__ = [
     "PAPER", "paper_table", "paper_value", "paper_comparison", "pareto_rows", "design_table", "COMPARISON_COLUMNS", "OPTIMUM_DESIGNS",
+    "pplte_band_rows", "natural_frequency_rows", "PPLTE_FACTOR", "NATURAL_FREQUENCY_BAND_PERCENT",
     "write_report", "table_html", "SECTIONS", "REPORT_NAME", "figure_section",
     "FIGURE_ASSETS", "TABLE_ASSETS", "stored_figures", "rig_figures", "report_tables",
     "build", "build_from_store", "latest_versions", "ReportResult", "latest_report", "ReportError",

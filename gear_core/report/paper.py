@@ -32,6 +32,9 @@ CONDITIONS = ("ideal", "horizontal", "vertical")
 #: our designs compared with the paper's "optimum design", in this order
 OPTIMUM_DESIGNS = ("paper_optimum", "optimum")
 
+#: the end of the quantity of a PPLTE row read from the elastic part of the LTE (LTE - STE)
+ELASTIC_PART = " (elastic part)"
+
 COMPARISON_COLUMNS = ["key", "quantity", "design", "condition", "ours", "paper", "difference",
                       "difference_percent", "unit", "source", "note"]
 
@@ -284,7 +287,7 @@ def paper_comparison(*, ltca: pd.DataFrame | None = None, designs: pd.DataFrame 
                 notes = [n for n in (p["note"], _notes(rule, design, elastic, synthetic_rig, base_design)) if n]
                 if not np.isfinite(value):
                     notes.insert(0, "not computed")
-                quantity = p["quantity"] + (" (elastic part)" if elastic else "")
+                quantity = p["quantity"] + (ELASTIC_PART if elastic else "")
                 out.append(dict(key=p["key"], quantity=quantity, design=design, condition=p["condition"],
                                 ours=float(value), paper=p["paper"], unit=p["unit"], source=p["source"],
                                 note="; ".join(notes)))
