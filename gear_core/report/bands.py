@@ -40,18 +40,9 @@ def _base_rows(key: str, table: pd.DataFrame, base_design: str, **tables) -> pd.
 
 
 def pplte_band_rows(ltca: pd.DataFrame, base_design: str = "original") -> pd.DataFrame:
-    """PPLTE of the base design against the paper's original design (Table 3), per condition.
-
-    Parameters
-    ----------
-    ltca : the LTCA summary (design, condition, pplte_um).
-    base_design : our design that stands for the paper's original.
-
-    Returns
-    -------
-    One row per condition: condition, ours_um, paper_um, ratio = ours / paper, inside
-    (1 / PPLTE_FACTOR <= ratio <= PPLTE_FACTOR).
-    """
+    """PPLTE (um) of ``base_design`` against the paper's original design (Table 3), from the
+    LTCA summary ``ltca`` (design, condition, pplte_um). One row per condition: condition, ours_um,
+    paper_um, ratio = ours / paper, inside (1 / PPLTE_FACTOR <= ratio <= PPLTE_FACTOR)."""
     cmp = _base_rows("pplte_original", ltca, base_design, ltca=ltca)
     ratio = cmp["ours"] / cmp["paper"]
     return pd.DataFrame({"condition": cmp["condition"], "ours_um": cmp["ours"], "paper_um": cmp["paper"],
@@ -59,19 +50,10 @@ def pplte_band_rows(ltca: pd.DataFrame, base_design: str = "original") -> pd.Dat
 
 
 def natural_frequency_rows(dynamic_summary: pd.DataFrame, base_design: str = "original") -> pd.DataFrame:
-    """Natural frequency of the base design against the paper's original design (section 4,
-    Figure 12), per condition.
-
-    Parameters
-    ----------
-    dynamic_summary : the dynamics summary (design, condition, natural_frequency_hz).
-    base_design : our design that stands for the paper's original.
-
-    Returns
-    -------
-    One row per condition: condition, ours_hz, paper_hz, difference_percent =
-    100 (ours - paper) / paper, inside (|difference_percent| <= NATURAL_FREQUENCY_BAND_PERCENT).
-    """
+    """Natural frequency (Hz) of ``base_design`` against the paper's original design (section 4,
+    Figure 12), from ``dynamic_summary`` (design, condition, natural_frequency_hz). One row per
+    condition: condition, ours_hz, paper_hz, difference_percent = 100 (ours - paper) / paper,
+    inside (|difference_percent| <= NATURAL_FREQUENCY_BAND_PERCENT)."""
     cmp = _base_rows("natural_frequency_original", dynamic_summary, base_design, dynamic_summary=dynamic_summary)
     diff = cmp["difference_percent"]
     return pd.DataFrame({"condition": cmp["condition"], "ours_hz": cmp["ours"], "paper_hz": cmp["paper"],
