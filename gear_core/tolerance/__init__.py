@@ -5,7 +5,7 @@ from exact separations at a few nodes (assembly), the sample designs (design), p
 figures (figures, imported on its own: it loads matplotlib). See docs/tolerances.md."""
 
 from .analysis import ToleranceResult, analyse_design
-from .experiment import analyse, has_tolerances, tolerance_tables
+from .experiment import analyse, has_tolerances
 from .monte_carlo import ToleranceModel
 
-__all__ = ["ToleranceModel", "ToleranceResult", "analyse", "analyse_design", "has_tolerances", "tolerance_tables"]
+__all__ = ["ToleranceModel", "ToleranceResult", "analyse", "analyse_design", "has_tolerances"]

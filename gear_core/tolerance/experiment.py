@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import pandas as pd
-
 from ..config import Experiment
 from .analysis import SENSITIVITY_SAMPLES, ToleranceResult, analyse_design
 from .monte_carlo import ToleranceModel
@@ -32,13 +30,3 @@ def analyse(exp: Experiment, design_name: str, compliance=None, samples: int | N
     return analyse_design(model, design, design_name, int(samples or tol.samples),
                           int(tol.seed if seed is None else seed), sensitivity_samples)
 
-
-def tolerance_tables(exp: Experiment, design_names, compliance=None, samples: int | None = None,
-                     seed: int | None = None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """The (samples, summary, sensitivity) tables of the named designs, on the same samples
-    (:mod:`.analysis` gives their columns); the contact model and the assembly nodes are built
-    once for all of them."""
-    model = ToleranceModel.from_experiment(exp, compliance)
-    results = [analyse(exp, name, samples=samples, seed=seed, model=model) for name in design_names]
-    return tuple(pd.concat([getattr(r, t) for r in results], ignore_index=True)
-                 for t in ("samples", "summary", "sensitivity"))
