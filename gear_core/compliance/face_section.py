@@ -39,10 +39,6 @@ from .energy import load_geometry
 from .fe import LOAD_HALF_WIDTH_MODULES
 from .solver import ToothFE
 
-#: names of the section terms (arrays over the rolls; Lam, S_uv: (R, 2); Q, S_vv: (R, 2, 2))
-TERMS = ("A", "Lam", "Q", "S_uu", "S_uv", "S_vv", "c", "o")
-
-
 @lru_cache(maxsize=4)
 def _operators(fe: ToothFE, youngs_modulus_pa: float, poisson_ratio: float):
     """Section matrices of one 2D model (P2 scalar field on the same mesh and quadrature) and

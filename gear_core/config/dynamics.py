@@ -70,7 +70,7 @@ class Dynamics(Strict):
     model: Literal["torsional", "lateral_torsional"] = "torsional"
     bearing_stiffness_n_per_m: _per_bearing(1e4, 1e13, "N/m") | None = None
     bearing_damping_ratio: float | None = Field(None, ge=0, lt=1)
-    bearing_balls: int = Field(8, ge=3, le=100)
+    bearing_balls: int = Field(8, ge=3, le=100)     # 62-series, 10 to 20 mm bore; k varies as Z^(2/3)
     bearing_ball_diameter_mm: _per_bearing(0.3, 200.0, "mm") | None = None
     pinion_mass_kg: float | None = Field(None, gt=0)
     gear_mass_kg: float | None = Field(None, gt=0)

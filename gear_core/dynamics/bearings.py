@@ -27,8 +27,6 @@ STRIBECK = 4.37
 #: ball diameter of the default bearing, as a fraction of the shaft diameter (62-series deep-groove
 #: ball bearings of 10 to 20 mm bore; k varies as D_w^(1/3), so 25 % on D_w is 8 % on k)
 BALL_DIAMETER_PER_SHAFT_DIAMETER = 0.4
-#: balls of the default bearing (62-series, 10 to 20 mm bore; k varies as Z^(2/3))
-DEFAULT_BALLS = 8
 #: bearings per shaft in the default support: two identical bearings either side of the gear,
 #: sharing the mesh force equally and acting in parallel
 BEARINGS_PER_SHAFT = 2

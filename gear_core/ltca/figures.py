@@ -104,20 +104,6 @@ def pressure_map_figure(distribution: pd.DataFrame, design: str, roll_bins: int 
     return fig
 
 
-def convergence_figure(study: pd.DataFrame) -> plt.Figure:
-    """PPLTE against the number of mesh positions, a line per number of face slices."""
-    fig, ax = plt.subplots(figsize=(5, 3.6))
-    for slices, part in study.groupby("face_slices"):
-        ax.plot(part["positions"], part["pplte_um"], "o-", label=f"{slices} slices")
-    ax.set_xscale("log", base=2)
-    ax.set_xlabel("mesh positions per mesh cycle")
-    ax.set_ylabel("PPLTE (um)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
-
-
 def load_sweep_figure(sweep: pd.DataFrame) -> plt.Figure:
     """PPLTE against pinion torque, one line per design and condition (``ltca.load_sweep``
     tables, concatenated over designs); the elastic part dotted."""

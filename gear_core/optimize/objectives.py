@@ -78,13 +78,6 @@ def _needs_spectrum(exp: Experiment) -> str | None:
     return None if exp.operating.load_spectrum else "[[operating.load_spectrum]] rows (pinion_torque_nmm, share)"
 
 
-def _later(what: str):
-    def needs(exp: Experiment) -> str:
-        return what
-
-    return needs
-
-
 register_objective(Objective("design_load", LTCAEvaluator, "one load, the design torque"))
 register_objective(Objective("spectrum", SpectrumEvaluator,
                              "share-weighted mean over the load spectrum (worst case for the pressure and "

@@ -54,9 +54,6 @@ class SearchSpace:
     def la_indices(self) -> np.ndarray:
         return np.arange(self._la_first, self._la_last + 1, dtype=int)
 
-    def la_values(self) -> np.ndarray:
-        return np.round(self.la_indices() * self.la_step, 10)
-
     @property
     def size(self) -> int:
         return len(self.ca_values()) * len(self.la_indices())

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from .recording import Rejection
 
-__all__ = ["REJECTED_DIR", "note_path", "read_note", "latest_copy", "reject", "rewrite_note", "restore"]
+__all__ = ["REJECTED_DIR", "note_path", "latest_copy", "reject", "rewrite_note", "restore"]
 
 REJECTED_DIR = "rejected"
 
@@ -27,13 +27,6 @@ def _now() -> str:
 
 def note_path(copy: Path) -> Path:
     return Path(str(copy) + ".error.txt")
-
-
-def read_note(note: Path) -> str:
-    for ln in note.read_text(encoding="utf-8").splitlines():
-        if ln.startswith("error: "):
-            return ln[len("error: "):]
-    return "previously rejected (see note)"
 
 
 def latest_copy(folder: Path, file: str) -> Path | None:
