@@ -94,7 +94,8 @@ def effective_moduli(youngs_modulus_pa: float, poisson_ratio: float, plane: str)
 
 
 class ToothSection:
-    """Half-width h(y) of the generated tooth along its centre line, from the root chord up."""
+    """Half-width h(y) of the generated tooth along its centre line, from the root chord up:
+    h = ``x_flank`` at the heights ``y_flank`` (m), interpolated by :func:`beam_compliance`."""
 
     def __init__(self, member: Member, n_points: int = 600):
         f = generate_flank(member, n_points)
@@ -109,9 +110,6 @@ class ToothSection:
         self.y0 = float(y[0])                          # root chord (fillet meets the root circle)
         self.theta_f = float(math.atan2(x[0], y[0]))   # half angle of the root chord
         self.s_f = 2.0 * member.root_radius_m * math.sin(self.theta_f)
-
-    def half_width(self, y):
-        return np.interp(y, self.y_flank, self.x_flank)
 
 
 def load_geometry(member: Member, roll_m):
