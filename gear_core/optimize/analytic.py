@@ -5,13 +5,14 @@ condition). For a design with tip relief (C_a um, L_a mm) on a member, condition
 
     pplte_i = p0_i * (r + a dCa^2 + b dLa^2 + c dCa dLa),   dCa = C_a - Ca_i,  dLa = L_a - La_i
 
-with p0_i the no-relief PPLTE (paper Table 3: 0.721, 0.721, 0.720 um), r = 0.265 (the paper's
-~73 % improvement, Table 5), a = 0.02 / um^2, b = 1.2 / mm^2, c = 0.1 / (um mm) (positive
-definite). The condition centres (Ca_i, La_i) are offset symmetrically about
-(``optimum_ca_um``, ``optimum_la_mm``) = (6 um, 0.83 mm), the paper's optimum (Table 4), so with
-equal weights eq. (1) is minimal exactly there and the three PPLTEs form a genuine Pareto front.
-A design without tip relief scores p0_i. ``pplte_elastic_um`` is 0.8 pplte_um; contact pressure
-and effective contact ratio follow simple monotone trends in C_a and L_a.
+with p0_i the no-relief PPLTE (paper Table 3: 0.721, 0.721, 0.720 um, read from
+gear_core.report.paper), r = 0.265 (the paper's ~73 % improvement, Table 5), a = 0.02 / um^2,
+b = 1.2 / mm^2, c = 0.1 / (um mm) (positive definite). The condition centres (Ca_i, La_i) are
+offset symmetrically about (``optimum_ca_um``, ``optimum_la_mm``) = (6 um, 0.83 mm), the paper's
+optimum (Table 4, also read from there), so with equal weights eq. (1) is minimal exactly there
+and the three PPLTEs form a genuine Pareto front. A design without tip relief scores p0_i.
+``pplte_elastic_um`` is 0.8 pplte_um; contact pressure and effective contact ratio follow simple
+monotone trends in C_a and L_a.
 """
 
 from __future__ import annotations
@@ -21,9 +22,18 @@ import time
 import pandas as pd
 
 from gear_core.config import Design
+from gear_core.report.paper import paper_value
 
-PAPER_BASE_PPLTE_UM = {"ideal": 0.721, "horizontal": 0.721, "vertical": 0.720}
 R, A, B, C = 0.265, 0.02, 1.2, 0.1
+
+
+def _no_relief_pplte_um(condition: str) -> float:
+    """p0 of a condition: the paper's PPLTE of its original design (Table 3), 0.72 um for a
+    condition the paper does not have."""
+    try:
+        return paper_value("pplte_original", condition)
+    except KeyError:
+        return 0.72
 
 
 class AnalyticEvaluator:
@@ -32,9 +42,10 @@ class AnalyticEvaluator:
 
     name = "analytic"
 
-    def __init__(self, conditions=("ideal", "horizontal", "vertical"), *, optimum_ca_um: float = 6.0,
-                 optimum_la_mm: float = 0.83, spread_ca_um: float = 0.5, spread_la_mm: float = 0.05,
-                 delay_s: float = 0.0, fail_amounts_um=()):
+    def __init__(self, conditions=("ideal", "horizontal", "vertical"), *,
+                 optimum_ca_um: float = paper_value("tip_relief_amount_pinion", "-"),
+                 optimum_la_mm: float = paper_value("tip_relief_length_pinion", "-"),
+                 spread_ca_um: float = 0.5, spread_la_mm: float = 0.05, delay_s: float = 0.0, fail_amounts_um=()):
         self.conditions = tuple(conditions)
         self.optimum = (float(optimum_ca_um), float(optimum_la_mm))
         self.delay_s = float(delay_s)
@@ -48,7 +59,7 @@ class AnalyticEvaluator:
             k += 1
         self.centres = {c: (self.optimum[0] + o * spread_ca_um, self.optimum[1] + o * spread_la_mm)
                         for c, o in zip(self.conditions, offsets[:n])}
-        self.base = {c: PAPER_BASE_PPLTE_UM.get(c, 0.72) for c in self.conditions}
+        self.base = {c: _no_relief_pplte_um(c) for c in self.conditions}
         self.calls = 0
 
     def shape(self, condition: str, ca_um: float, la_mm: float) -> float:
