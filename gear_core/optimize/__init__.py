@@ -17,7 +17,7 @@ aggregation; :mod:`.evaluators`, :mod:`.analytic`), :mod:`.problem` (eq. (1), co
 :mod:`.workers`, :mod:`.polish`), :mod:`.tables` (trials), :mod:`.pareto` (front and knee),
 :mod:`.grid` (ground truth), :mod:`.choice` (the optimum, optimum against the grid),
 :mod:`.designs` (the optimum as TOML and as a table), :mod:`.harris` (Harris maps),
-:mod:`.figures`.
+:mod:`.vibration` (the vibration optimum beside the PPLTE optimum), :mod:`.figures`.
 """
 
 from .analytic import AnalyticEvaluator
@@ -37,6 +37,7 @@ from .space import SearchSpace
 from .storage import normalise_storage_url, open_storage, rdb_url
 from .study import SEARCH_VERSION, run_study, study_name
 from .tables import trial_counts, trials_table
+from .vibration import VibrationComparison, vibration_comparison, vibration_verdict
 
 
 __all__ = [
@@ -46,5 +47,5 @@ __all__ = [
     "evaluate_grid", "evaluator_for_experiment", "grid_best", "knee_index", "normalise_storage_url",
     "objective_for_experiment", "objectives", "open_storage", "optimize_experiment", "optimum_table",
     "optimum_vs_grid", "pareto_table", "rdb_url", "register_objective", "run_study", "study_name",
-    "trial_counts", "trials_table", "with_optimum",
+    "trial_counts", "trials_table", "VibrationComparison", "vibration_comparison", "vibration_verdict", "with_optimum",
 ]

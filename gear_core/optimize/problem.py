@@ -59,8 +59,12 @@ def objective_hash(exp: Experiment) -> str:
     if opt.get("objective") == "design_load":
         opt.pop("objective")
     opt.pop("pareto_objectives", None)      # the multi study's own name carries them (study.study_name)
+    opt.pop("vibration_trials", None)       # the vibration study's budget: a larger one resumes it
     if opt.get("objective") == "robust":    # the distribution the robust objective integrates over
         part["tolerances"] = exp.tolerances.model_dump(mode="json")
+    if opt.get("objective") == "dynamic":   # the speed sweep and the model the dynamic objective runs
+        part["dynamics"] = exp.dynamics.model_dump(mode="json")
+        part["band_hz"] = list(exp.rig.band_hz)
     return hashlib.sha256(json.dumps(part, sort_keys=True).encode()).hexdigest()[:16]
 
 

@@ -121,8 +121,9 @@ def _check(mode: str, sampler: str, n_trials: int, workers: int) -> None:
 def run_study(problem: Problem, *, mode: str = "single", sampler: str = "nsga2",
               n_trials: int = 2000, seed: int = 2022, storage: str | None = None,
               workers: int = 1, population_size: int = 50, show_progress: bool = False,
-              name: str | None = None, store_root=None) -> optuna.Study:
-    """Run (or resume) a study until it holds ``n_trials`` finished trials; return it."""
+              name: str | None = None, store_root=None, first=()) -> optuna.Study:
+    """Run (or resume) a study until it holds ``n_trials`` finished trials; return it.
+    ``first``: design points (C_a um, L_a mm) a new study runs before its sampler's own."""
     _check(mode, sampler, n_trials, workers)
     name = name or study_name(problem, mode, sampler, seed)
     url = normalise_storage_url(storage, name, store_root)
@@ -139,6 +140,9 @@ def run_study(problem: Problem, *, mode: str = "single", sampler: str = "nsga2",
             "pplte": problem.pplte, "conditions": list(problem.objective_conditions),
             "pareto_objectives": list(problem.pareto)})
         fail_abandoned_trials(study, alone)
+        if not study.get_trials(deepcopy=False):
+            for ca, la in first:
+                study.enqueue_trial({"tip_relief_amount_um": int(ca), "tip_relief_length_mm": float(la)})
         done = finished(study.get_trials(deepcopy=False))
         if done >= n_trials:
             return study
