@@ -51,7 +51,7 @@ DIMENSIONLESS = frozenset({
     "contact_loss_speeds", "pairs_in_contact", "weight", "rank", "n_trials", "n_failed", "n_slices", "pair",
     "contact_pair", "face_slice", "period_cycles", "cycles_integrated", "steps_per_cycle", "floquet_multiplier",
     "max_up_down_difference", "not_converged_points", "slice", "load_slice", "sample", "first_order", "total",
-    "peak_ratio_to_reference",
+    "peak_ratio_to_reference", "pplte_objective", "dynamic_objective", "base_objective",
 })
 
 #: numbers whose unit is given row by row in a ``unit`` column or by the key they belong to
@@ -67,7 +67,7 @@ LABELS = frozenset({
     "all_converged", "rejected", "reason", "is_optimum", "peak_direction", "asset", "version", "model",
     "contact_loss", "back_contact", "outside_path", "knee", "compared", "simulated_design",
     "pareto_objectives", "dynamics_model", "bearing", "location", "map", "statistic", "tolerance",
-    "edge_contact", "dominant_dof", "dof", "reference_design",
+    "edge_contact", "dominant_dof", "dof", "reference_design", "found_by",
 })
 
 _SUFFIXES = sorted(SUFFIX_UNITS, key=len, reverse=True)

@@ -41,7 +41,8 @@ EAGER = (
 SOFT_DEPS = {
     "report": ("objective_grid", "optimization_study", "pareto_front", "optimum_design", "optimum_ltca",
                "optimum_ltca_lte", "dynamic_summary", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation",
-               "load_sweep", "harris_map", "dynamics_over_load", "tolerance_analysis", "modal_analysis"),
+               "load_sweep", "harris_map", "dynamics_over_load", "tolerance_analysis", "modal_analysis",
+               "vibration_optimum"),
     "experiment_summary": ("ltca", "optimum_ltca", "optimum_design", "dynamic_summary"),
 }
 SCHEDULED = {
@@ -50,14 +51,14 @@ SCHEDULED = {
     "harris_map": DYNAMICS_CRON, "tolerance_analysis": DYNAMICS_CRON, "tolerance_samples": DYNAMICS_CRON,
     "tolerance_sensitivity": DYNAMICS_CRON,
     "objective_grid": OPTIMISATION_CRON, "optimization_study": OPTIMISATION_CRON, "pareto_front": OPTIMISATION_CRON,
-    "robust_optimum_design": OPTIMISATION_CRON,
+    "robust_optimum_design": OPTIMISATION_CRON, "vibration_optimum": OPTIMISATION_CRON,
 }
 #: requested by the file sensor only
 MANUAL_PREFIXES = ("experiment/", "rig_recordings")
 
 #: Optuna studies: launched by their own automation sensor with the run tag that dagster.yaml
 #: limits to one run at a time (op tags do not count for run tag concurrency)
-STUDY_ASSETS = ("objective_grid", "optimization_study", "pareto_front", "robust_optimum_design")
+STUDY_ASSETS = ("objective_grid", "optimization_study", "pareto_front", "robust_optimum_design", "vibration_optimum")
 STUDY_TAG = "gearcore/study"
 
 

@@ -59,7 +59,7 @@ STAGES: tuple[tuple[str, tuple[str, ...]], ...] = (
                              "ltca_pair_load", "ltca_load_distribution")),
     ("report of what exists", ("report",)),
     ("optimisation", ("objective_grid", "optimization_study", "pareto_front", "optimum_design",
-                      "robust_optimum_design", "optimum_ltca",
+                      "robust_optimum_design", "vibration_optimum", "optimum_ltca",
                       "optimum_ltca_lte", "optimum_ltca_pair_load", "optimum_ltca_load_distribution")),
     ("dynamics", ("dynamic_response", "dynamic_summary", "acceleration_harmonics", "bearing_response",
                   "dynamics_over_load")),

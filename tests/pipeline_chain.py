@@ -4,7 +4,7 @@ to date by ``make run``'s driver (pipelines.run.Runner); shared by the pipeline 
 
 ``paper``: the paper case with its original design, a coarse LTCA (8 positions, 4 face slices),
 three speeds, a 3 x 5 tip-relief grid and 8 trials per study, a virtual rig of 0.2 s per speed, a
-load sweep of three torques, 8 Monte Carlo samples and a robust study of 4 trials. ``variant``: the same with 350 N mm and
+load sweep of three torques, 8 Monte Carlo samples, a robust study of 4 trials and a vibration study of 4. ``variant``: the same with 350 N mm and
 damping 0.06 (the scenario of issue 19), and a ``[tolerances]`` table of zero width (every sample
 is the nominal design, and there is no robust optimum). Both share the tooth compliance (same macro-geometry), each has its own
 virtual-rig folder.
@@ -29,7 +29,7 @@ gear.crowning_um = 6.0
     ("speeds_rpm = { start = 300, stop = 30000, step = 300 }", "speeds_rpm = { start = 10000, stop = 30000, step = 10000 }"),
     ("tip_relief_amount_um = { low = 5, high = 30, step = 1 }", "tip_relief_amount_um = { low = 5, high = 7, step = 1 }"),
     ("tip_relief_length_mm = { low = 0.5, high = 2.0 }", "tip_relief_length_mm = { low = 0.8, high = 0.84 }"),
-    ("trials = 2000", "trials = 8"),
+    ("trials = 2000", "trials = 8\nvibration_trials = 4"),
     ("band_hz = [500.0, 20000.0]", "band_hz = [500.0, 20000.0]\nduration_s = 0.2"),
     ("pinion_speed_rpm = 30000.0", "torque_sweep_nmm = [100.0, 329.35, 800.0]\npinion_speed_rpm = 30000.0"),
     ("[tolerances]", "[tolerances]\nsamples = 8\ntrials = 4"),
@@ -43,7 +43,7 @@ VARIANT = (("pinion_torque_nmm = 329.35", "pinion_torque_nmm = 350.0"), ("dampin
 LTCA = "\n[ltca]\npositions = 8\nface_slices = 4\nprofile_points = 40\n"
 #: one worker process for the grid and studies (the pools cost more than these few designs)
 RUN_CONFIG = {"ops": {op: {"config": {"workers": 1}} for op in ("objective_grid", "optimization_study", "pareto_front",
-                                                                  "robust_optimum_design")}}
+                                                                  "robust_optimum_design", "vibration_optimum")}}
 
 
 def small_experiment(path: Path, name: str, rig_folder: Path, *replacements) -> Path:

@@ -33,7 +33,8 @@ CHEAP = {"tooth_geometry", "tooth_surfaces", "tca", "tooth_compliance", "ltca", 
          "ltca_load_distribution", "optimum_design", "optimum_ltca", "optimum_ltca_lte", "optimum_ltca_pair_load",
          "optimum_ltca_load_distribution", "rig_rms", "rig_speed_frequency_map", "test_vs_simulation", "report",
          "experiment_summary", "load_sweep", "modal_analysis", "mode_shapes", "campbell_crossings"}
-COSTLY = {"objective_grid", "optimization_study", "pareto_front", "robust_optimum_design", "dynamic_response",
+COSTLY = {"objective_grid", "optimization_study", "pareto_front", "robust_optimum_design", "vibration_optimum",
+          "dynamic_response",
           "dynamic_summary", "acceleration_harmonics", "bearing_response", "harris_map", "tolerance_analysis",
           "tolerance_samples", "tolerance_sensitivity", "dynamics_over_load"}
 NAMES = ("a", "b")

@@ -3,15 +3,20 @@ the study of the dynamic objective started from the PPLTE optimum (no worse on t
 evaluations, resumed from its storage), the comparison the other way round, bad budgets, and the
 asset and report section of the shared chain (tests/pipeline_chain.py)."""
 
+from pathlib import Path
+
+import dagster as dg
 import pandas as pd
 import pytest
 
+from gear_core import store
 from gear_core.config import load_experiment
 from gear_core.dynamics.objective import OBJECTIVE_COLUMN
 from gear_core.optimize import OptimizationError
 from gear_core.optimize.vibration import (DYNAMIC, PPLTE, VERDICT_TOLERANCE, valley_floor, vibration_comparison,
                                           vibration_verdict)
 from helpers import config_error, experiment_with
+from pipelines.metadata import latest_materialization
 
 SMALL = (("tip_relief_amount_um = { low = 5, high = 30, step = 1 }", "tip_relief_amount_um = { low = 5, high = 9, step = 1 }"),
          ("tip_relief_length_mm = { low = 0.5, high = 2.0 }", "tip_relief_length_mm = { low = 0.8, high = 1.2, step = 0.1 }"))
@@ -148,3 +153,44 @@ def test_a_bad_budget_argument_is_one_error_naming_the_key(small):
         with pytest.raises(OptimizationError, match=r"optimization\.vibration_trials: .* >= 1, got"):
             vibration_comparison(exp, optimum, storage=storage, trials=bad, evaluators={})
 
+
+def test_vibration_optimum_asset_and_report_section(chain):
+    """The chain's asset: both optima, both objectives per condition, the vibration optimum no worse
+    in the dynamic objective (the real dynamic model), the verdict in the metadata and the section
+    with its sentence in the report."""
+    table = store.load("vibration_optimum", experiment="paper", store_root=chain.store)
+    assert set(table["design"]) == {"pplte_optimum", "vibration_optimum"} and len(table) == 6
+    optimum = store.load("optimum_design", experiment="paper", store_root=chain.store)
+    pinion = optimum[optimum["member"] == "pinion"].iloc[0]
+    per = table.drop_duplicates("design").set_index("design")
+    assert per.loc["pplte_optimum", "tip_relief_amount_um"] == pinion["tip_relief_amount_um"]
+    assert per.loc["pplte_optimum", "tip_relief_length_mm"] == pytest.approx(pinion["tip_relief_length_mm"])
+    assert per.loc["vibration_optimum", "dynamic_objective"] <= per.loc["pplte_optimum", "dynamic_objective"]
+    assert (table[OBJECTIVE_COLUMN] > 0).all() and (table["base_objective"] == 3.0).all()
+    with chain.instance() as instance:
+        meta = latest_materialization(instance, dg.AssetKey("vibration_optimum"), "paper").metadata
+        report = latest_materialization(instance, dg.AssetKey("report"), "paper").metadata
+    verdict = vibration_verdict(table)
+    assert meta["answer"].value == verdict["answer"] and "figure/vibration_optimum" in meta
+    page = Path(report["report_html"].value).read_text()
+    assert "Vibration optimum beside the PPLTE optimum" in page
+    assert verdict["sentence"].replace("'", "&#x27;") in page
+
+
+def test_gearcore_optimize_vibration_prints_the_comparison(chain, tmp_path, monkeypatch, capsys):
+    """``gearcore optimize --vibration`` calls the asset's function: the JSON key ``vibration`` has
+    the verdict and the table, on the chain's paper case (its store holds the tooth compliance)."""
+    import json
+
+    from gear_core.cli import main
+
+    monkeypatch.setenv("GEARCORE_STORE", str(chain.store))
+    path = chain.experiments / "paper.toml"
+    assert main(["optimize", str(path), "--trials", "4", "--no-pareto", "--vibration", "--no-progress",
+                 "--storage", f"journal:{tmp_path / 'studies.log'}", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    vib = out["vibration"]
+    assert vib["answer"] in ("yes", "no") and vib["sentence"].startswith("Does minimising PPLTE")
+    assert {r["design"] for r in vib["table"]} == {"pplte_optimum", "vibration_optimum"}
+    assert vib["pplte_optimum_tip_relief_amount_um"] == out["best"]["tip_relief_amount_um"]
+    assert vib["vibration_optimum_dynamic_objective"] <= vib["pplte_optimum_dynamic_objective"]

@@ -13,7 +13,11 @@ apply_to, kind}, n_trials, n_failed, n_abandoned, trials_requested, studies.<sam
 n_trials, n_failed, n_abandoned, best_objective}, pareto_size, pareto_objectives, pareto [{point,
 tip_relief_amount_um, tip_relief_length_mm, <objective columns>, knee}], study, sampler,
 evaluator, pplte, base {design, objective, pplte_um}, improvement_percent.<cond>, evaluations,
-elapsed_s, optimum_toml, note, grid (with --grid)."""
+elapsed_s, optimum_toml, note, grid (with --grid), vibration (with --vibration: answer, sentence,
+excess_percent, tolerance_percent, pplte_optimum_<x> and vibration_optimum_<x> for x in
+tip_relief_amount_um, tip_relief_length_mm, pplte_objective, dynamic_objective; study, table [{design,
+tip_relief_amount_um, tip_relief_length_mm, condition, pplte_um, dynamic_rms_acceleration_mps2,
+pplte_objective, dynamic_objective, base_objective, found_by}])."""
 
 
 def register(subparsers) -> None:
@@ -41,6 +45,10 @@ def register(subparsers) -> None:
                    help="objective model: the LTCA (default) or a cheap analytic stand-in (demo)")
     p.add_argument("--grid", action="store_true",
                    help="also evaluate the whole (C_a, L_a) grid and report the distance to its best")
+    p.add_argument("--vibration", action="store_true",
+                   help="also find the vibration optimum (the dynamic objective, [optimization] vibration_trials "
+                        "trials from the optimum, the LTCA and lateral-torsional model whatever --evaluator) and "
+                        "say whether minimising PPLTE also minimises vibration")
     p.add_argument("--no-pareto", action="store_true", help="skip the multi-objective NSGA-II study")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     common.add_json(p)
@@ -66,6 +74,12 @@ def run(args) -> int:
     payload = {"experiment": exp.meta.name, "file": str(args.file), **res.summary(),
                "pareto": front_summary(res.pareto).drop(columns=["pareto_objectives"], errors="ignore")
                .to_dict("records")}
+    if args.vibration:
+        from ..optimize.vibration import vibration_comparison
+
+        vib = vibration_comparison(exp, res.optimum, study_trials=res.trials, seed=args.seed, storage=args.storage,
+                                   workers=args.workers, show_progress=not args.no_progress and sys.stderr.isatty())
+        payload["vibration"] = {**vib.verdict, "study": vib.study_name, "table": vib.table.to_dict("records")}
     if payload["note"]:
         sys.stderr.write(f"gearcore: note: {payload['note']}\n")
     return common.emit(args, payload, human)
@@ -106,6 +120,12 @@ def human(payload: dict) -> str:
         rows = [(k, v.get("best_objective"), v["grid_objective"], v.get("gap_percent"),
                  v.get("trials_to_within_1_percent")) for k, v in payload["grid"].items()]
         lines.append(common.table(rows, header=("optimiser", "best", "grid best", "gap %", "trials to 1 %")))
+    if "vibration" in payload:
+        v = payload["vibration"]
+        lines += ["", v["sentence"], common.table(
+            [(d, v[f"{d}_tip_relief_amount_um"], v[f"{d}_tip_relief_length_mm"], v[f"{d}_pplte_objective"],
+              v[f"{d}_dynamic_objective"]) for d in ("pplte_optimum", "vibration_optimum")],
+            header=("design", "C_a um", "L_a mm", "PPLTE objective", "dynamic objective"))]
     lines += ["", "design to add to the experiment file:", "", payload["optimum_toml"]]
     return "\n".join(lines)
 

@@ -37,10 +37,10 @@ ASSET = "report"
 FIGURE_ASSETS = ("tooth_geometry", "tca", "ltca_lte", "ltca", "optimum_ltca_lte", "objective_grid",
                  "optimization_study", "pareto_front", "dynamic_summary", "rig_rms", "rig_speed_frequency_map",
                  "test_vs_simulation", "load_sweep", "harris_map", "dynamics_over_load", "tolerance_analysis",
-                 "modal_analysis")
+                 "modal_analysis", "vibration_optimum")
 #: summary tables the report reads (small); optimum_ltca: the LTCA of design optimum, beside ltca
 TABLE_ASSETS = ("ltca", "optimum_ltca", "optimum_design", "dynamic_summary", "rig_rms", "test_vs_simulation",
-                "pareto_front", "dynamics_over_load", "tolerance_analysis")
+                "pareto_front", "dynamics_over_load", "tolerance_analysis", "vibration_optimum")
 
 
 class ReportError(ValueError):
@@ -101,11 +101,12 @@ def pareto_rows(front: pd.DataFrame) -> pd.DataFrame:
 
 def report_tables(experiment=None, *, ltca=None, optimum_design=None, dynamic_summary=None, rig_rms=None,
                   optimization_study=None, pareto_front=None, dynamics_over_load=None,
-                  tolerance_analysis=None) -> dict[str, pd.DataFrame]:
+                  tolerance_analysis=None, vibration_optimum=None) -> dict[str, pd.DataFrame]:
     """The report's tables from the summary assets (each optional): designs, ltca,
     dynamic_summary, rig_peaks, optimisation, pareto_front, dynamics_over_load (the peak over the
     base design's at each torque), tolerance_analysis (the PPLTE distribution of each design on
-    the same samples), paper_comparison."""
+    the same samples), vibration_optimum (both objectives at the PPLTE and the vibration optimum,
+    gear_core.optimize.vibration), paper_comparison."""
     designs = design_table(experiment, optimum_design)
     base = experiment.base_design_name() if experiment is not None else "original"   # the paper's name
     z1 = experiment.pinion.teeth if experiment is not None else None
@@ -129,6 +130,8 @@ def report_tables(experiment=None, *, ltca=None, optimum_design=None, dynamic_su
         tables["dynamics_over_load"] = over_load_rows(dynamics_over_load)
     if tolerance_analysis is not None and len(tolerance_analysis):
         tables["tolerance_analysis"] = tolerance_rows(tolerance_analysis)
+    if vibration_optimum is not None and len(vibration_optimum):
+        tables["vibration_optimum"] = vibration_optimum
     if experiment is not None and not is_paper_pair(experiment):   # another gear set: nothing to set beside
         tables["paper_comparison"] = pd.DataFrame(columns=COMPARISON_COLUMNS)
         return tables
@@ -202,7 +205,8 @@ def build(out_dir, experiment=None, versions: dict[str, str | None] | None = Non
     tables = report_tables(experiment, ltca=ltca, optimum_design=frames["optimum_design"],
                            dynamic_summary=frames["dynamic_summary"], rig_rms=frames["rig_rms"],
                            pareto_front=frames["pareto_front"], dynamics_over_load=frames["dynamics_over_load"],
-                           tolerance_analysis=frames["tolerance_analysis"])
+                           tolerance_analysis=frames["tolerance_analysis"],
+                           vibration_optimum=frames["vibration_optimum"])
     figures: dict[str, Path] = {}
     for asset in FIGURE_ASSETS:
         if versions.get(asset):

@@ -41,6 +41,7 @@ section { margin-top: 28px; }
 h2 { font-size: 19px; border-bottom: 2px solid var(--acc); padding-bottom: 4px; margin: 0 0 12px; }
 h3 { font-size: 15px; margin: 18px 0 8px; color: var(--muted); }
 p.note { color: var(--muted); font-size: 13px; margin: 6px 0; }
+p.answer { font-weight: 600; margin: 6px 0 10px; }
 p.missing { color: #8a5a00; background: #fff6e0; border-left: 4px solid #e0a800; padding: 6px 10px;
             font-size: 13px; }
 .tablewrap { overflow-x: auto; margin: 6px 0 10px; }
@@ -83,6 +84,12 @@ SECTIONS = (
     ("dynamics", "Dynamics: RMS of acceleration", ("rms_acceleration", "dte_at_peak"),
      ("dynamic_summary",), "SDOF mesh model along the line of action with contact loss, steady state "
      "over the speed sweep; improvement = 100 (1 - peak / peak of original)."),
+    ("vibration", "Vibration optimum beside the PPLTE optimum", ("vibration_optimum",), ("vibration_optimum",),
+     "Does minimising PPLTE also minimise vibration? A study of the dynamic objective (eq. 1 of the peak "
+     "bearing-seat RMS acceleration over the speed sweep, lateral-torsional model) started from the PPLTE "
+     "optimum, and both objectives at both optima (the base design scores the sum of the weights in "
+     "each). Yes when the PPLTE optimum's dynamic objective is within the stated tolerance of the "
+     "vibration optimum's (docs/optimisation.md, \"Vibration optimum\")."),
     ("robustness", "Over load, tolerances and modes",
      ("pplte_over_torque", "harris", "peak_rms_over_torque", "pplte_distribution", "campbell"),
      ("dynamics_over_load", "tolerance_analysis"),
@@ -105,6 +112,7 @@ _TABLE_TITLES = {
     "dynamic_summary": "Peak RMS acceleration and natural frequency",
     "dynamics_over_load": "Peak RMS acceleration over the base design's, per torque",
     "tolerance_analysis": "PPLTE over the tolerances (Monte Carlo LTCA)",
+    "vibration_optimum": "PPLTE and dynamic objectives of both optima",
     "rig_peaks": "Test-rig peaks (quadratic mean over channels)", "paper_comparison": "Paper comparison",
 }
 
@@ -176,7 +184,12 @@ def _table_block(tables: dict, name: str) -> str:
     if name == "paper_comparison":
         return _paper_block(df)
     cols = {"ltca": _LTCA_COLUMNS, "dynamic_summary": _DYN_COLUMNS}.get(name)
-    return f"<h3>{_esc(label)}</h3>" + table_html(df, cols)
+    answer = ""
+    if name == "vibration_optimum":
+        from gear_core.optimize.vibration import vibration_verdict
+
+        answer = f'<p class="answer">{_esc(vibration_verdict(df)["sentence"])}</p>'
+    return f"<h3>{_esc(label)}</h3>" + answer + table_html(df, cols)
 
 
 _PAPER_GROUPS = (

@@ -9,6 +9,10 @@ optimum_design      the best design of the study as design ``optimum`` (one row 
 robust_optimum_design  the robust study (``[optimization] objective = "robust"``: P95 of the PPLTE
                     over [tolerances], gear_core.tolerance.robust.robust_optimum) as design
                     ``robust_optimum``; empty when the file has no tolerance of non-zero width.
+vibration_optimum   the vibration optimum beside the PPLTE optimum (gear_core.optimize.vibration): a
+                    study of the dynamic objective (bearing-seat RMS over the sweep) started from design
+                    ``optimum`` and the valley floor of the weighted-sum study, both objectives at both optima, and whether minimising PPLTE also
+                    minimises vibration (the verdict in the metadata); figure.
 harris_map          PPLTE over relief amount (and length) x torque around design ``optimum``, per
                     condition (gear_core.optimize.harris, as ``gearcore harris``); contour figures.
 
@@ -27,14 +31,15 @@ import pandas as pd
 from gear_core import cache, ltca
 from gear_core import store as gear_store
 from gear_core.compliance import ToothCompliance
-from gear_core.optimize import (EvaluationCache, Problem, compare_with_grid, design_toml, evaluate_grid,
-                                evaluator_for_experiment, grid_best, optimum_table, pareto_table,
+from gear_core.optimize import (EvaluationCache, Problem, compare_with_grid, design_from_table, design_toml,
+                                evaluate_grid, evaluator_for_experiment, grid_best, optimum_table, pareto_table,
                                 run_study, trials_table, with_optimum)
 from gear_core.optimize.choice import choose_optimum
-from gear_core.optimize.figures import convergence_png, harris_png, landscape_png, pareto_png
+from gear_core.optimize.figures import convergence_png, harris_png, landscape_png, pareto_png, vibration_png
 from gear_core.optimize.harris import harris_design, harris_map as harris_table, harris_marks
 from gear_core.optimize.objectives import objectives
 from gear_core.optimize.study import SEARCH_VERSION
+from gear_core.optimize.vibration import vibration_comparison
 from gear_core.tolerance.robust import TERM as ROBUST, robust_optimum
 
 from ..experiments import PARTITIONS, ExperimentResource, part_deps
@@ -246,6 +251,35 @@ def robust_optimum_design(context: dg.AssetExecutionContext, config: Optimizatio
         "best_objective": float(result.best["objective"]), "tip_relief_amount_um": float(relief.amount_um),
         "tip_relief_length_mm": float(relief.length_mm), "study": result.study_name, "n_trials": int(result.trials["trial"].nunique()),
         "toml": dg.MetadataValue.md(f"```toml\n{design_toml(result.optimum, 'robust_optimum')}```"), **stls,
+    })
+
+
+@dg.asset(
+    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", "png"},
+    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS, "rig"), "tooth_compliance"],
+    op_tags={STUDY_TAG: "vibration"},
+    description="Does minimising PPLTE also minimise vibration? (gear_core.optimize.vibration.vibration_comparison, "
+                "as `gearcore optimize --vibration`): a TPE study of the dynamic objective (eq. 1 of the peak "
+                "bearing-seat RMS over the speed sweep, lateral-torsional model; [optimization] vibration_trials "
+                "trials, started from design `optimum` and the valley floor of the weighted-sum study, "
+                "resumable), then the PPLTE and dynamic objectives of both optima, one row per (design, "
+                "condition); the verdict and its sentence in the metadata.",
+)
+def vibration_optimum(context: dg.AssetExecutionContext, config: OptimizationConfig, optimum_design: pd.DataFrame,
+                      optimization_study: pd.DataFrame, experiments: ExperimentResource,
+                      store: StoreResource) -> dg.Output:
+    name = context.partition_key
+    exp = experiments.load(name)
+    result = vibration_comparison(exp, design_from_table(optimum_design, "optimum"), study_trials=optimization_study,
+                                  storage=config.storage or None, workers=config.workers, store_root=store.path(),
+                                  show_progress=config.progress)
+    df, verdict = result.table, result.verdict
+    context.log.info(verdict["sentence"])
+    return versioned(df, {
+        **{k: v for k, v in verdict.items() if k != "sentence"}, "sentence": dg.MetadataValue.md(verdict["sentence"]),
+        "study": result.study_name, "n_trials": int(result.trials["trial"].nunique()),
+        **figures({"vibration_optimum": _png(store, "vibration_optimum", df, "vibration_optimum",
+                                             vibration_png(result.trials, df), name)}),
     })
 
 
