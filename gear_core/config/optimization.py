@@ -62,8 +62,9 @@ class Optimization(Strict):
     trials: int = Field(2000, ge=1)
     seed: int = 2022
     # trials of the vibration study beside the optimum (gear_core.optimize.vibration): each is one
-    # dynamic evaluation (LTCA + periodic speed sweep, about 4 s on the paper case)
-    vibration_trials: int = Field(40, ge=1, strict=True)
+    # dynamic evaluation (LTCA + periodic speed sweep: 3 to 5 s on the paper case in the valley of
+    # eq. (1), up to a minute for a large relief with contact loss)
+    vibration_trials: int = Field(24, ge=1, strict=True)
     # objectives of the multi-objective study (gear_core.optimize.pareto): eq. (1) against the
     # largest contact pressure conflict on the paper case; "pplte_um.<condition>" is one PPLTE
     pareto_objectives: list[str] = Field(["objective", "max_contact_pressure_mpa"], min_length=2)

@@ -123,7 +123,9 @@ def comparison_table(problems: dict[str, Problem], points: dict[str, tuple[int, 
 def vibration_verdict(table: pd.DataFrame, tolerance: float = VERDICT_TOLERANCE) -> dict:
     """Does minimising PPLTE also minimise vibration? From a :func:`comparison_table`: ``answer``
     "yes" when D(PPLTE optimum) <= (1 + tolerance) D(vibration optimum) (module docstring),
-    ``excess_percent`` = 100 (D_PPLTE / D_vib - 1), the two designs' figures, and ``sentence``."""
+    ``excess_percent`` = 100 (D_PPLTE / D_vib - 1) (how much more the PPLTE optimum vibrates; the
+    sentence states it as "less" for the vibration optimum), the two designs' figures, and
+    ``sentence``."""
     per = table.drop_duplicates("design").set_index("design")
     p, v = per.loc[DESIGNS[PPLTE]], per.loc[DESIGNS[DYNAMIC]]
     excess = float(p["dynamic_objective"] / v["dynamic_objective"] - 1.0)
@@ -134,9 +136,9 @@ def vibration_verdict(table: pd.DataFrame, tolerance: float = VERDICT_TOLERANCE)
 
     sentence = (f"Does minimising PPLTE also minimise vibration? {answer.capitalize()}: the PPLTE optimum "
                 f"({name(p)}) has a dynamic objective of {p['dynamic_objective']:.3f}, the vibration optimum "
-                f"({name(v)}) {v['dynamic_objective']:.3f} ({100 * excess:+.1f} %; yes within "
+                f"({name(v)}) {v['dynamic_objective']:.3f}, {100 * excess:.1f} % less (yes when within "
                 f"{100 * tolerance:.0f} %), for a PPLTE objective of {v['pplte_objective']:.3f} against "
-                f"{p['pplte_objective']:.3f} (eq. 1, the base design scores {p['base_objective']:g}).")
+                f"{p['pplte_objective']:.3f} (eq. 1, the base design scores {p['base_objective']:g} in both).")
     return {"answer": answer, "excess_percent": 100 * excess, "tolerance_percent": 100 * tolerance,
             **{f"{DESIGNS[o]}_{k}": float(r[k]) for o, r in ((PPLTE, p), (DYNAMIC, v))
                for k in ("tip_relief_amount_um", "tip_relief_length_mm", "pplte_objective", "dynamic_objective")},
