@@ -17,7 +17,8 @@ elapsed_s, optimum_toml, note, grid (with --grid), vibration (with --vibration: 
 excess_percent, tolerance_percent, pplte_optimum_<x> and vibration_optimum_<x> for x in
 tip_relief_amount_um, tip_relief_length_mm, pplte_objective, dynamic_objective; study, table [{design,
 tip_relief_amount_um, tip_relief_length_mm, condition, pplte_um, dynamic_rms_acceleration_mps2,
-pplte_objective, dynamic_objective, base_objective, found_by}])."""
+max_contact_pressure_mpa, effective_contact_ratio, pplte_objective, dynamic_objective,
+base_objective, found_by}])."""
 
 
 def register(subparsers) -> None:

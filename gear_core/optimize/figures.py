@@ -151,21 +151,26 @@ def harris_png(table: pd.DataFrame, kind: str, marks: dict[str, tuple[float, flo
     return _png(fig)
 
 
-def vibration_png(trials: pd.DataFrame, comparison: pd.DataFrame) -> bytes:
-    """The vibration study's trials over (C_a, L_a), coloured by its objective (eq. 1), with the
-    PPLTE optimum and the vibration optimum marked (gear_core.optimize.vibration)."""
+def vibration_png(trials: pd.DataFrame, comparison: pd.DataFrame, objective: str = "dynamic") -> bytes:
+    """The vibration study's trials over (C_a, L_a), coloured by its objective (eq. 1; ``dynamic``
+    or ``design_load``), with the PPLTE optimum and the vibration optimum marked
+    (gear_core.optimize.vibration)."""
     plt = _plt()
     per = trials[trials["state"] == "COMPLETE"].drop_duplicates("trial")
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(7, 5.6))
     points = ax.scatter(per["tip_relief_amount_um"], per["tip_relief_length_mm"], c=per["objective"], s=40,
                         cmap="viridis", norm=_lognorm(per["objective"].to_numpy(float)))
-    fig.colorbar(points, ax=ax, label="objective of the study, eq. (1) (-)")
+    what = "dynamic" if objective == "dynamic" else "PPLTE"
+    fig.colorbar(points, ax=ax, label=f"{what} objective, eq. (1) (-)")
+    names = {"pplte_optimum": "PPLTE optimum", "vibration_optimum": "vibration optimum"}
     for (design, row), marker in zip(comparison.drop_duplicates("design").set_index("design").iterrows(), ("s", "*")):
         ax.plot(row["tip_relief_amount_um"], row["tip_relief_length_mm"], marker, ms=14, mfc="none", mew=2,
-                label=f"{design.replace('_', ' ')}: PPLTE obj. {row['pplte_objective']:.3f}, "
+                label=f"{names.get(design, design)} {row['tip_relief_amount_um']:g} um / "
+                      f"{row['tip_relief_length_mm']:.2f} mm: PPLTE obj. {row['pplte_objective']:.3f}, "
                       f"dynamic obj. {row['dynamic_objective']:.3f}")
     ax.set_xlabel("tip relief amount $C_a$ (um)")
     ax.set_ylabel("tip relief length $L_a$ (mm)")
-    ax.set_title("Vibration optimum beside the PPLTE optimum (trials of the study)")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(f"Vibration optimum beside the PPLTE optimum\n{len(per)} trials of the {what} study", fontsize=11)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8)
+    fig.tight_layout()
     return _png(fig)

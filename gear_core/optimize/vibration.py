@@ -14,13 +14,13 @@ the assembly conditions i, with m_0 the metric of the base design:
                        defaults (docs/dynamics.md), its other ``[dynamics]`` keys unchanged.
 
 :func:`vibration_comparison` takes the optimum of the file's objective and runs a single-objective
-study of the other objective (TPE; ``[optimization] vibration_trials`` trials; the optimum and
-the :data:`START_POINTS` best points of the valley floor of the file's own study enqueued as the
-first trials, so that the sampler starts in the valley instead of at random designs, whose contact
-loss makes a dynamic evaluation up to ten times dearer; the last tenth polish the best; a stored
-Optuna study of its own, so it resumes): ``dynamic`` for the files that minimise a PPLTE (``design_load``, ``spectrum``,
-``robust``), ``design_load`` for a file that minimises vibration already. Both objectives are
-then evaluated at both optima (:func:`comparison_table`).
+study of the other objective: ``dynamic`` for a file that minimises a PPLTE (``design_load``,
+``spectrum``, ``robust``), ``design_load`` for one that minimises vibration already. TPE,
+``[optimization] vibration_trials`` trials, a stored Optuna study of its own (so it resumes); the
+optimum and the :data:`START_POINTS` best points of the valley floor of the file's own study are
+its first trials, so that the sampler starts in the valley instead of at random designs (a long
+relief with contact loss makes a dynamic evaluation up to twenty times dearer); the last tenth
+polish the best. Both objectives are then evaluated at both optima (:func:`comparison_table`).
 
 Verdict (:func:`vibration_verdict`, the one rule): minimising PPLTE also minimises vibration
 ("yes") when the dynamic objective of the PPLTE optimum is within :data:`VERDICT_TOLERANCE` (5 %,
@@ -48,6 +48,8 @@ from .tables import trials_table
 VERDICT_TOLERANCE = 0.05
 DYNAMIC, PPLTE = "dynamic", "design_load"
 DESIGNS = {PPLTE: "pplte_optimum", DYNAMIC: "vibration_optimum"}   # the table's design names
+#: what the PPLTE evaluation also tells of each optimum (per condition)
+COST_COLUMNS = ("max_contact_pressure_mpa", "effective_contact_ratio")
 #: points of the valley floor of the file's own study the other study starts from, after the optimum
 START_POINTS = 8
 
@@ -56,7 +58,8 @@ START_POINTS = 8
 class VibrationComparison:
     table: pd.DataFrame        # comparison_table: one row per (design, condition)
     verdict: dict              # vibration_verdict(table)
-    study_name: str            # the study of the other objective
+    objective: str             # the other objective, that of the study (dynamic | design_load)
+    study_name: str            # its study
     trials: pd.DataFrame       # its trials (trials_table)
 
 
@@ -106,6 +109,7 @@ def comparison_table(problems: dict[str, Problem], points: dict[str, tuple[int, 
     """Both objectives (eq. 1) at both optima: one row per (design, condition) with ``design``
     (pplte_optimum, vibration_optimum), ``tip_relief_amount_um``, ``tip_relief_length_mm``,
     ``condition``, ``pplte_um``, ``dynamic_rms_acceleration_mps2`` (the condition's metrics),
+    ``max_contact_pressure_mpa``, ``effective_contact_ratio`` (of the LTCA at the design torque),
     ``pplte_objective``, ``dynamic_objective`` (eq. 1), ``base_objective`` (what the base design
     scores in both: the sum of the weights) and ``found_by``."""
     rows = []
@@ -115,6 +119,7 @@ def comparison_table(problems: dict[str, Problem], points: dict[str, tuple[int, 
             rows.append({"design": DESIGNS[objective], "tip_relief_amount_um": ca,
                          "tip_relief_length_mm": pp.tip_relief_length_mm, "condition": cond,
                          "pplte_um": pp.pplte_um[cond], problems[DYNAMIC].metric_column: dyn.pplte_um[cond],
+                         **{c: pp.values[cond].get(c, float("nan")) for c in COST_COLUMNS},
                          "pplte_objective": pp.objective, "dynamic_objective": dyn.objective,
                          "base_objective": problems[PPLTE].base_objective, "found_by": found_by[objective]})
     return pd.DataFrame(rows)
@@ -123,9 +128,7 @@ def comparison_table(problems: dict[str, Problem], points: dict[str, tuple[int, 
 def vibration_verdict(table: pd.DataFrame, tolerance: float = VERDICT_TOLERANCE) -> dict:
     """Does minimising PPLTE also minimise vibration? From a :func:`comparison_table`: ``answer``
     "yes" when D(PPLTE optimum) <= (1 + tolerance) D(vibration optimum) (module docstring),
-    ``excess_percent`` = 100 (D_PPLTE / D_vib - 1) (how much more the PPLTE optimum vibrates; the
-    sentence states it as "less" for the vibration optimum), the two designs' figures, and
-    ``sentence``."""
+    ``excess_percent`` = 100 (D_PPLTE / D_vib - 1), the two designs' figures, and ``sentence``."""
     per = table.drop_duplicates("design").set_index("design")
     p, v = per.loc[DESIGNS[PPLTE]], per.loc[DESIGNS[DYNAMIC]]
     excess = float(p["dynamic_objective"] / v["dynamic_objective"] - 1.0)
@@ -134,16 +137,15 @@ def vibration_verdict(table: pd.DataFrame, tolerance: float = VERDICT_TOLERANCE)
     def name(r):
         return f"{int(r['tip_relief_amount_um'])} um / {float(r['tip_relief_length_mm']):.2f} mm"
 
-    sentence = (f"Does minimising PPLTE also minimise vibration? {answer.capitalize()}: the PPLTE optimum "
-                f"({name(p)}) has a dynamic objective of {p['dynamic_objective']:.3f}, the vibration optimum "
-                f"({name(v)}) {v['dynamic_objective']:.3f}, {100 * excess:.1f} % less (yes when within "
-                f"{100 * tolerance:.0f} %), for a PPLTE objective of {v['pplte_objective']:.3f} against "
-                f"{p['pplte_objective']:.3f} (eq. 1, the base design scores {p['base_objective']:g} in both).")
+    sentence = (f"Does minimising PPLTE also minimise vibration? {answer.capitalize()}: the dynamic objective of "
+                f"the PPLTE optimum ({name(p)}), {p['dynamic_objective']:.3f}, is {100 * excess:.1f} % above that "
+                f"of the vibration optimum ({name(v)}), {v['dynamic_objective']:.3f} (yes when within "
+                f"{100 * tolerance:.0f} %); their PPLTE objectives are {p['pplte_objective']:.3f} and "
+                f"{v['pplte_objective']:.3f} (eq. 1, the base design scores {p['base_objective']:g} in both).")
     return {"answer": answer, "excess_percent": 100 * excess, "tolerance_percent": 100 * tolerance,
             **{f"{DESIGNS[o]}_{k}": float(r[k]) for o, r in ((PPLTE, p), (DYNAMIC, v))
                for k in ("tip_relief_amount_um", "tip_relief_length_mm", "pplte_objective", "dynamic_objective")},
             "sentence": sentence}
-
 
 
 def vibration_comparison(exp: Experiment, optimum: Design, *, trials: int | None = None, seed: int | None = None,
@@ -183,4 +185,4 @@ def vibration_comparison(exp: Experiment, optimum: Design, *, trials: int | None
     found_by = {own: f"optimum of [optimization] objective = {exp.optimization.objective!r}",
                 other: f"{sampler} study of objective {other!r}, {n} trials from the {DESIGNS[own]}"}
     cmp = comparison_table(problems, points, found_by)
-    return VibrationComparison(cmp, vibration_verdict(cmp), study.study_name, table)
+    return VibrationComparison(cmp, vibration_verdict(cmp), other, study.study_name, table)

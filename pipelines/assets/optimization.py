@@ -279,7 +279,7 @@ def vibration_optimum(context: dg.AssetExecutionContext, config: OptimizationCon
         **{k: v for k, v in verdict.items() if k != "sentence"}, "sentence": dg.MetadataValue.md(verdict["sentence"]),
         "study": result.study_name, "n_trials": int(result.trials["trial"].nunique()),
         **figures({"vibration_optimum": _png(store, "vibration_optimum", df, "vibration_optimum",
-                                             vibration_png(result.trials, df), name)}),
+                                             vibration_png(result.trials, df, result.objective), name)}),
     })
 
 
