@@ -89,12 +89,12 @@ def _settings(exp, config: OptimizationConfig):
     return trials, seed, (config.storage or None)
 
 
-def _study_asset(study: str, kinds: set[str], description: str):
+def _study_asset(study: str, kinds: set[str], description: str, parts: tuple[str, ...] = ()):
     """The decorator of an asset that runs an Optuna study of the objective: op tag
     ``gearcore/study`` = ``study``, kinds pandas, parquet, optuna and ``kinds``; it reads the parts of
-    the file the objective may read and the tooth compliance."""
+    the file the objective may read (and ``parts``) and the tooth compliance."""
     return dg.asset(group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", *kinds},
-                    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS), "tooth_compliance"],
+                    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS, *parts), "tooth_compliance"],
                     op_tags={STUDY_TAG: study}, description=description)
 
 
@@ -255,16 +255,14 @@ def robust_optimum_design(context: dg.AssetExecutionContext, config: Optimizatio
     })
 
 
-@dg.asset(
-    group_name=GROUP, code_version=CODE_VERSION, kinds={"pandas", "parquet", "optuna", "png"},
-    partitions_def=PARTITIONS, deps=[*part_deps(*OBJECTIVE_PARTS, "rig"), "tooth_compliance"],
-    op_tags={STUDY_TAG: "vibration"},
-    description="Does minimising PPLTE also minimise vibration? (gear_core.optimize.vibration.vibration_comparison, "
-                "as `gearcore optimize --vibration`): a TPE study of the dynamic objective (eq. 1 of the peak "
-                "bearing-seat RMS over the speed sweep, lateral-torsional model; [optimization] vibration_trials "
-                "trials, started from design `optimum` and the valley floor of the weighted-sum study, "
-                "resumable), then the PPLTE and dynamic objectives of both optima, one row per (design, "
-                "condition); the verdict and its sentence in the metadata.",
+@_study_asset(
+    "vibration", {"png"},
+    "Does minimising PPLTE also minimise vibration? (gear_core.optimize.vibration.vibration_comparison, as "
+    "`gearcore optimize --vibration`): a TPE study of the dynamic objective (eq. 1 of the peak bearing-seat RMS "
+    "over the speed sweep, lateral-torsional model, the rig's band; [optimization] vibration_trials trials, "
+    "started from design `optimum` and the valley floor of the weighted-sum study, resumable), then the PPLTE "
+    "and dynamic objectives of both optima, one row per (design, condition); the verdict and its sentence in "
+    "the metadata.", parts=("rig",),
 )
 def vibration_optimum(context: dg.AssetExecutionContext, config: OptimizationConfig, optimum_design: pd.DataFrame,
                       optimization_study: pd.DataFrame, experiments: ExperimentResource,
