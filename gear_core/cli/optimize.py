@@ -122,10 +122,10 @@ def human(payload: dict) -> str:
         lines.append(common.table(rows, header=("optimiser", "best", "grid best", "gap %", "trials to 1 %")))
     if "vibration" in payload:
         v = payload["vibration"]
-        lines += ["", v["sentence"], common.table(
-            [(d, v[f"{d}_tip_relief_amount_um"], v[f"{d}_tip_relief_length_mm"], v[f"{d}_pplte_objective"],
-              v[f"{d}_dynamic_objective"]) for d in ("pplte_optimum", "vibration_optimum")],
-            header=("design", "C_a um", "L_a mm", "PPLTE objective", "dynamic objective"))]
+        rows = [(d, int(v[f"{d}_tip_relief_amount_um"]), f"{v[f'{d}_tip_relief_length_mm']:.2f}",
+                 v[f"{d}_pplte_objective"], v[f"{d}_dynamic_objective"]) for d in ("pplte_optimum", "vibration_optimum")]
+        lines += ["", v["sentence"],
+                  common.table(rows, header=("design", "C_a um", "L_a mm", "PPLTE objective", "dynamic objective"))]
     lines += ["", "design to add to the experiment file:", "", payload["optimum_toml"]]
     return "\n".join(lines)
 
