@@ -42,14 +42,17 @@ system-deps:
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing; \
 	fi
 
-# pytest exit 5 means no tests were collected: that is a failure, said out loud.
+# The tests run on every core (pytest-xdist; tests/conftest.py keeps each module, and the tests of the
+# shared chain, on one worker). pytest exit 5 means no tests were collected: a failure, said out loud.
+PYTEST := $(BIN)/python -m pytest -q -n auto --dist loadgroup
+
 test: $(STAMP) system-deps
-	@$(BIN)/python -m pytest -q; rc=$$?; \
+	@$(PYTEST); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; fi; exit $$rc
 
 # The tests without the few costly validations marked slow.
 test-fast: $(STAMP) system-deps
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(PYTEST) -m "not slow"
 
 # The whole chain of a small experiment on a PostgreSQL instance with the multiprocess executor,
 # as a deployment on several machines runs it (scripts/ci_postgres_chain.sh; CI runs it once).

@@ -52,6 +52,12 @@ def cached_compliance(exp: Experiment, pair: Pair | None = None, store_root=None
     except ComplianceError as err:
         raise ComplianceError(f"{exp.source}: tooth compliance of this gear pair (z = {pair.pinion.teeth} / "
                               f"{pair.gear.teeth}, m = {exp.rack.module_mm} mm): {err}") from err
-    store.write("tooth_compliance", comp.to_frame(), inputs={"macro_geometry": key},
-                code_version=COMPLIANCE_CODE_VERSION, store_root=store_root)
+    store_compliance(exp, comp, store_root)
     return comp
+
+
+def store_compliance(exp: Experiment, comp: ToothCompliance, store_root=None) -> None:
+    """Record ``comp`` as the tooth compliance of the experiment's macro-geometry: what
+    :func:`cached_compliance` finds from then on."""
+    store.write("tooth_compliance", comp.to_frame(), inputs={"macro_geometry": macro_geometry_key(exp)},
+                code_version=COMPLIANCE_CODE_VERSION, store_root=store_root)

@@ -42,8 +42,9 @@ def test_bad_samples_are_named():
 def test_quasi_static_dte_is_the_loaded_te_and_table_columns():
     ph, k, e = D.synthetic_mesh(64, 2.0e7, 3.0e7, ste_amplitude_m=0.3e-6)
     F = 35.0
-    res = D.simulate_sweeps({("a", "ideal"): (ph, k, e)}, D.MeshParameters(20, 1e-5, F, 0.05), [60.0],
-                            D.SweepSettings(directions=("up",)), history_speeds_rpm=[60.0])
+    # 600 rpm: f_m = 200 Hz against f_n = 250 kHz, quasi-static (f_m / f_n = 8e-4)
+    res = D.simulate_sweeps({("a", "ideal"): (ph, k, e)}, D.MeshParameters(20, 1e-5, F, 0.05), [600.0],
+                            D.SweepSettings(directions=("up",)), history_speeds_rpm=[600.0])
     r, harm, hist = res.response, res.harmonics, res.histories
     lte = e + F / k
     assert r.dte_pp_um.iloc[0] == pytest.approx(np.ptp(lte) * 1e6, rel=0.02)
@@ -184,13 +185,15 @@ def test_lateral_torsional_keys_defaults_and_errors(tmp_path):
             load_experiment(bad)
 
 
-def test_cli_modes_json_lists_the_modes_and_campbell_crossings(tmp_path, tmp_store, capsys):
+def test_cli_modes_json_lists_the_modes_and_campbell_crossings(tmp_path, tmp_store, seed_compliance, capsys):
     import json
 
     from gear_core.cli import main
+    from gear_core.config import load_experiment
     from helpers import experiment_with
 
     path = experiment_with(tmp_path, ("damping_ratio = 0.05", 'damping_ratio = 0.05\nmodel = "lateral_torsional"'))
+    seed_compliance(load_experiment(path))
     assert main(["dynamics", str(path), "--design", "original", "--modes", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["dynamics_model"] == "lateral_torsional" and "pinion_along" in out["dofs"]

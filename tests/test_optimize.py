@@ -492,13 +492,14 @@ def test_cli_bad_input_exits_2(tmp_path, capsys, monkeypatch, old, new, message)
     assert not (tmp_path / "store" / "optuna").exists()           # failed before any trial
 
 
-def test_a_study_of_other_contact_code_is_not_resumed(monkeypatch):
+def test_a_study_of_other_contact_code_is_not_resumed(monkeypatch, tmp_store, seed_compliance):
     """The study name (Problem.key) carries the LTCA code version: after a change of the contact
     or compliance code, a stored study of the same file is not resumed with stale trials."""
     from gear_core import cache
     from gear_core.optimize import LTCAEvaluator
 
     exp = load_experiment(PAPER)
+    seed_compliance(exp)
     before = Problem.from_experiment(exp, LTCAEvaluator(exp)).key()
     monkeypatch.setattr(cache, "CONTACT_CODE_VERSION", cache.CONTACT_CODE_VERSION + "-next")
     assert Problem.from_experiment(exp, LTCAEvaluator(exp)).key() != before

@@ -15,9 +15,10 @@ from gear_core.optimize import LTCAEvaluator, Problem, evaluator_for_experiment,
 from helpers import EXPERIMENT as PAPER
 
 
-def test_short_study_on_the_ltca(tmp_path, monkeypatch):
+def test_short_study_on_the_ltca(tmp_path, monkeypatch, seed_compliance):
     monkeypatch.setenv("GEARCORE_STORE", str(tmp_path / "store"))
     exp = load_experiment(PAPER)
+    seed_compliance(exp)
     evaluator = evaluator_for_experiment(exp)
     assert isinstance(evaluator, LTCAEvaluator)
     prob = Problem.from_experiment(exp, evaluator)
@@ -38,10 +39,10 @@ def test_short_study_on_the_ltca(tmp_path, monkeypatch):
 
 
 @pytest.fixture(scope="module")
-def valley(tmp_path_factory):
+def valley(tmp_path_factory, seed_compliance):
     """The paper case on C_a 5..9 um x L_a 1.00..1.20 mm (105 designs): the part of the grid that
     holds the valley of eq. (1) (VALIDATION.md section 8: 9 / 1.08 ... 5 / 1.13 um / mm), with its
-    store (the compliance is built once for the module) and its exhaustive grid."""
+    store (seeded with the session's shared tooth compliance) and its exhaustive grid."""
     from gear_core.optimize import evaluate_grid
 
     from helpers import experiment_with
@@ -52,6 +53,7 @@ def valley(tmp_path_factory):
         path = experiment_with(tmp, ("{ low = 5, high = 30, step = 1 }", "{ low = 5, high = 9, step = 1 }"),
                                ("{ low = 0.5, high = 2.0 }", "{ low = 1.0, high = 1.2 }"))
         exp = load_experiment(path)
+        seed_compliance(exp)
         prob = Problem.from_experiment(exp, evaluator_for_experiment(exp))
         grid = evaluate_grid(prob)
         yield exp, prob, grid, tmp

@@ -248,12 +248,13 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path, args, words):
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and words in res.stderr
 
 
-def test_cli_json(tmp_path):
+def test_cli_json(tmp_path, seed_compliance):
     text = EXPERIMENT.read_text() + "\n[ltca]\npositions = 12\nface_slices = 8\n"
     if "[tolerances]" not in text:
         text += "\n[tolerances]\nhorizontal_misalignment_deg = { uniform_half_range = 0.06 }\n"
     path = tmp_path / "case.toml"
     path.write_text(text)
+    seed_compliance(load_experiment(path), tmp_path / "store")
     res = run_cli("tolerance", path, "--design", "paper_optimum", "--samples", "8", "--seed", "3",
                   "--sensitivity-samples", "4", "--json", store=tmp_path / "store")
     assert res.returncode == 0, res.stderr

@@ -16,14 +16,14 @@ pytestmark = pytest.mark.slow          # the LTCA of the paper case under the la
 
 
 @pytest.fixture(scope="module")
-def paper(tmp_path_factory):
+def paper(tmp_path_factory, shared_compliance):
     """The paper's gear set with model = "lateral_torsional" (every structure key at its default),
     its contact model and the LTCA of both designs under the ideal condition."""
     path = experiment_with(tmp_path_factory.mktemp("lt"), ("damping_ratio = 0.05", 'damping_ratio = 0.05\nmodel = "lateral_torsional"'))
     exp = load_experiment(path)
     from gear_core import ltca
 
-    model = ltca.ContactModel.from_experiment(exp)
+    model = ltca.ContactModel.from_experiment(exp, shared_compliance(exp))
     lte = D.ltca_table(exp, list(exp.designs), ["ideal"], lambda e: model.compliance)
     return exp, model, lte
 

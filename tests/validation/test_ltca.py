@@ -14,9 +14,9 @@ COMPLEMENTARITY_M = 1e-10
 
 
 @pytest.fixture(scope="module")
-def paper():
+def paper(shared_compliance):
     exp = load_experiment(PAPER)
-    return exp, ltca.ContactModel.from_experiment(exp)
+    return exp, ltca.ContactModel.from_experiment(exp, shared_compliance(exp))
 
 
 def loaded_separation_m(model, sep, state, consistent=False):

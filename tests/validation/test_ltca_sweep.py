@@ -14,9 +14,9 @@ PAPER = "experiments/paper_2022/gear_set.toml"
 
 
 @pytest.fixture(scope="module")
-def paper():
+def paper(shared_compliance):
     exp = load_experiment(PAPER)
-    return exp, ltca.ContactModel.from_experiment(exp)
+    return exp, ltca.ContactModel.from_experiment(exp, shared_compliance(exp))
 
 
 def test_sweep_at_the_design_torque_is_the_single_ltca(paper):
@@ -103,7 +103,7 @@ def test_spring_model_gives_the_closed_form():
         assert np.ptp(te) == pytest.approx(harris_pplte_m(force, k, relief), abs=1e-12)
 
 
-def test_pplte_against_load_follows_harris_for_a_long_relief():
+def test_pplte_against_load_follows_harris_for_a_long_relief(shared_compliance):
     """The paper pair uncrowned, aligned, with a 10 um linear relief on both members over the
     whole double-contact zone (L_a = (eps_a - 1) p_b): the LTCA's PPLTE against torque is a V,
     like Harris's spring model with the stiffness of each tooth pair at each position taken from
@@ -115,7 +115,7 @@ def test_pplte_against_load_follows_harris_for_a_long_relief():
     single contact (VALIDATION.md section 3)."""
     data = tomllib.load(open(PAPER, "rb"))
     exp = parse_experiment(data, "harris")
-    model = ltca.ContactModel.from_experiment(exp)
+    model = ltca.ContactModel.from_experiment(exp, shared_compliance(exp))
     pair, ideal = model.pair, exp.conditions["ideal"]
     length_mm = round((pair.contact_ratio - 1) * pair.base_pitch_m * 1e3, 3)
     relief_um = 10.0
