@@ -16,7 +16,8 @@ E, NU = 206e9, 0.3
 PAPER = "experiments/paper_2022/gear_set.toml"
 
 
-@pytest.mark.parametrize("name", ["pinion", pytest.param("gear", marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["pinion", "gear"])
 def test_halving_the_element_size(name):
     """q changes by < 1.5 % (VALIDATION.md section 5; measured at most 1.1 / 0.6 %), the rim
     coupling by < 2 % (1.5 / 0.8 %), pinion / gear (the gear's fine mesh, 144k P2 elements, is

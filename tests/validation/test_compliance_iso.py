@@ -12,6 +12,10 @@ from gear_core.compliance import build_tooth_compliance, tooth_compliance_fe, to
 from gear_core.compliance.build import DEFAULT_METHOD
 from gear_core.config import load_experiment
 
+#: one worker for the modules that use the FE model of the paper's members (gear_core.compliance.fe
+#: keeps the last four factorised models in the process)
+pytestmark = pytest.mark.xdist_group("paper_fe")
+
 E, NU = 206e9, 0.3
 LOAD_N_PER_MM = 150.0        # F_t K_A / b >= 100 N/mm: no load correction in ISO
 

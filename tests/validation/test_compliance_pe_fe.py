@@ -20,6 +20,10 @@ from gear_core.compliance import (active_roll_range_m, build_tooth_compliance, t
                                   tooth_compliance_pe)
 from gear_core.config import load_experiment, parse_experiment
 
+#: one worker for the modules that use the FE model of the paper's members (gear_core.compliance.fe
+#: keeps the last four factorised models in the process)
+pytestmark = pytest.mark.xdist_group("paper_fe")
+
 E, NU = 206e9, 0.3
 PAPER = "experiments/paper_2022/gear_set.toml"
 

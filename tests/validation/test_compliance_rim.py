@@ -10,6 +10,10 @@ from gear_core import geometry as g
 from gear_core.compliance import ToothCompliance, build_tooth_compliance
 from gear_core.config import load_experiment
 
+#: one worker for the modules that use the FE model of the paper's members (gear_core.compliance.fe
+#: keeps the last four factorised models in the process)
+pytestmark = pytest.mark.xdist_group("paper_fe")
+
 E, NU = 206e9, 0.3
 
 
