@@ -9,7 +9,8 @@ Steps:
    is one line naming the file and the key (exit status 2 at the end; the others still run);
 3. a new meta.name gets its ``experiments`` partition;
 4. stage by stage (:data:`STAGES`), every experiment in turn, the assets of the stage that are
-   missing or stale are materialised, in waves: a wave is the stale assets none of whose inputs is
+   missing (never materialised, or the version the instance recorded is not in the store) or stale
+   are materialised, in waves: a wave is the stale assets none of whose inputs is
    stale, then the status is computed again, so an asset whose inputs recompute to identical
    content is not rerun. Stale means: the code version changed, or an input's store version (its
    Dagster data version, a content hash) differs from the one recorded at the last
@@ -129,6 +130,9 @@ class Runner:
         mat = latest_materialization(self.instance, key, partition)
         if mat is None:
             return "missing"
+        version = mat.metadata.get("version")
+        if version is not None and not self.in_store(key, partition, str(version.value)):
+            return "not in the store"
         code = self.specs[key].code_version
         if code is not None and (mat.tags or {}).get("dagster/code_version") not in (None, code):
             return "code version changed"
@@ -261,6 +265,15 @@ class Runner:
 
     def store_root(self) -> Path:
         return self.resources["store"].path()
+
+    def in_store(self, key: dg.AssetKey, partition: str | None, version: str) -> bool:
+        """Whether the store holds the version the instance recorded for ``key``: a store emptied
+        since, or another store under the same instance, does not, and the asset is rerun."""
+        try:
+            gear_store.path(store_name(key), version, experiment=partition, store_root=self.store_root())
+        except gear_store.StoreError:
+            return False
+        return True
 
     # ------------------------------------------------------------------ the whole run
     def run(self, names: list[str]) -> None:

@@ -146,3 +146,21 @@ def test_editing_one_file_reruns_only_that_experiment_and_nothing_mixes(chain, t
         assert not ev.passed and ev.severity == dg.AssetCheckSeverity.ERROR
         problems = ev.metadata["problems"].value
         assert "optimization_study" in problems and "experiment/operating" in problems
+
+
+def test_an_asset_gone_from_the_store_is_rerun(chain, tmp_path):
+    """The instance recorded a version the store no longer holds (a store emptied since, or another
+    store under the same instance): make run's driver reruns that asset, and only it, instead of
+    letting its readers fail on a missing input."""
+    import shutil
+
+    c = chain.copy(tmp_path / "copy")
+    gone = store.path("load_sweep", experiment="paper", store_root=c.store).parent
+    assert gone.is_dir()
+    shutil.rmtree(gone)
+    runner, rc = c.run(["paper"])
+    assert rc == 0
+    ran = {k.to_user_string() for (k, p), s in runner.done.items() if s == "materialised" and p == "paper"}
+    assert ran == {"load_sweep"}
+    pd.testing.assert_frame_equal(store.load("load_sweep", experiment="paper", store_root=c.store),
+                                  store.load("load_sweep", experiment="paper", store_root=chain.store))

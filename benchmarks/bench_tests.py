@@ -1,0 +1,52 @@
+"""Benchmark: how long the test suite takes, on every core (what ``make test`` runs: pytest-xdist,
+``-n auto --dist loadgroup``) against one process (``-p no:xdist``), side by side.
+
+``python benchmarks/bench_tests.py [fast|all] [--no-baseline]``: ``fast`` is ``make test-fast``
+(``-m "not slow"``), ``all`` is ``make test``. Wall time and the CPU time of the pytest processes
+and their children (os.wait4 resource usage); the figure to compare with the 4-minute goal is the
+wall time with nothing else running. Prints one JSON line.
+"""
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from datetime import date
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+PARALLEL = ["-n", "auto", "--dist", "loadgroup"]
+ONE_PROCESS = ["-p", "no:xdist"]
+
+
+def run_suite(suite: str, spread: list[str]) -> dict:
+    """Wall and CPU seconds of one pytest run over ``suite``, and its last line."""
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *spread]
+    if suite == "fast":
+        cmd += ["-m", "not slow"]
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    last = out.strip().splitlines()[-1] if out.strip() else ""
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"bench_tests: pytest failed ({last})")
+    return {"wall_s": round(wall, 1), "cpu_s": round(usage.ru_utime + usage.ru_stime, 1), "result": last}
+
+
+def main():
+    suite = "all" if "all" in sys.argv[1:] else "fast"
+    result = {"benchmark": "test_suite", "suite": suite, "date": date.today().isoformat(),
+              "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+              "load_before": os.getloadavg()[0], "every_core": run_suite(suite, PARALLEL)}
+    if "--no-baseline" not in sys.argv[1:]:
+        result["one_process"] = run_suite(suite, ONE_PROCESS)
+        result["speedup"] = round(result["one_process"]["wall_s"] / result["every_core"]["wall_s"], 2)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
