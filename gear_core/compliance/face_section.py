@@ -37,13 +37,12 @@ import numpy as np
 
 from .energy import load_geometry
 from .fe import LOAD_HALF_WIDTH_MODULES
-from .solver import ToothFE
+from .solver import ToothFE, factorise_spd
 
 @lru_cache(maxsize=4)
 def _operators(fe: ToothFE, youngs_modulus_pa: float, poisson_ratio: float):
     """Section matrices of one 2D model (P2 scalar field on the same mesh and quadrature) and
     the factorised warping (mu-Laplacian, Dirichlet where clamped) and mass matrices."""
-    from scipy.sparse.linalg import splu
     from skfem import BilinearForm, ElementTriP2, asm
     from skfem.helpers import div, dot, grad
     from skfem.models.elasticity import lame_parameters
@@ -61,8 +60,8 @@ def _operators(fe: ToothFE, youngs_modulus_pa: float, poisson_ratio: float):
     clamped = sb.get_dofs(fe.clamped_facets).all()
     free = np.setdiff1d(np.arange(sb.N), clamped)
     ops["free"] = free
-    ops["warping"] = splu(ops["L_v"][free][:, free].tocsc())
-    ops["mass"] = splu(ops["M_v"].tocsc())
+    ops["warping"] = factorise_spd(ops["L_v"][free][:, free])
+    ops["mass"] = factorise_spd(ops["M_v"])
     return ops
 
 

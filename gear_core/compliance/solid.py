@@ -28,7 +28,7 @@ Model
   the displacement, projected on the load direction, of the point where the load line crosses the
   tooth centre line (x = 0, y = y_c), averaged over slice i (3 Gauss points in z). The local
   flattening between the flank and the centre line is left to the contact term, as in 2D.
-* One sparse LU factorisation (scipy.sparse.linalg.splu) serves all N slice loads.
+* One sparse LU factorisation (solver.factorise_spd: symmetric ordering, no pivoting) serves all N slice loads.
 
 Also :func:`section_compliance_2d`: the plane-strain (or plane-stress) 2D solution on the SAME
 section mesh and supports, so that the 3D uniform-load result can be compared with the 2D per-width
@@ -47,7 +47,7 @@ from ..geometry import Member, involute_point
 from .energy import ComplianceError, default_inner_radius_m, load_geometry
 from .face import face_layers
 from .sector_mesh import mesh_sector
-from .solver import PlaneElasticFE, bore_and_cuts, unit_resultant
+from .solver import PlaneElasticFE, bore_and_cuts, factorise_spd, unit_resultant
 
 
 def extrude_tets(p2, t2, z_nodes):
@@ -92,7 +92,6 @@ class ToothSolidFE:
                  n_slices: int, layers_per_slice: int = 1, n_teeth: int = 1, inner_radius_m: float | None = None,
                  h_tooth: float = 0.2, h_flank: float = 0.1, growth: float = 0.5,
                  contact_width_m: float | None = None, overhang_layers: int = 3):
-        from scipy.sparse.linalg import splu
         from skfem import Basis, ElementTetP2, ElementVector, MeshTet, asm
         from skfem.models.elasticity import lame_parameters, linear_elasticity
 
@@ -124,7 +123,7 @@ class ToothSolidFE:
         if self.D.size == 0:
             raise ComplianceError("ToothSolidFE: no clamped dofs on the inner cylinder")
         self.I = np.setdiff1d(np.arange(self.basis.N), self.D)
-        self.lu = splu(K[self.I][:, self.I].tocsc(), permc_spec="MMD_AT_PLUS_A")
+        self.lu = factorise_spd(K[self.I][:, self.I])
         # loaded flank facets of the middle tooth (tooth on +y): not on the end faces
         ang = np.arctan2(fc[0], fc[1])
         fp = mesh.p[:, mesh.facets[:, bf]]

@@ -1,7 +1,7 @@
 """2D linear elasticity on a triangulation (scikit-fem, quadratic triangles), and the gear tooth model.
 
 :class:`PlaneElasticFE`: P2 vector elements (ElementVector(ElementTriP2)), plane strain or plane
-stress, clamped on the boundary facets a predicate selects, one sparse LU factorisation for all
+stress, clamped on the boundary facets a predicate selects, one sparse LU factorisation (factorise_spd) for all
 load cases. The load is a unit normal force per unit width along -n spread semi-elliptically over
 +-s around a boundary point (a Hertz-like line load), integrated on the chosen facets; the
 response is read by probes (point evaluation of the P2 field).
@@ -25,6 +25,18 @@ from .sector_mesh import mesh_sector
 from .triangulation import Mesh2D, MeshError
 
 BODIES = ("ring", "sector", "tooth_on_ring", "tooth_clamped_at_root")
+
+
+def factorise_spd(A):
+    """Sparse LU (scipy.sparse.linalg.splu) of a symmetric positive definite matrix (a stiffness
+    or mass matrix with its clamped dofs removed): minimum-degree ordering on the pattern of
+    A + A^T, the same permutation on rows and columns and no pivoting (SymmetricMode), which an
+    SPD matrix needs none of. Against the default (COLAMD column ordering, partial pivoting) it
+    keeps about half the fill on the 2D tooth models and factorises 1.5-2x faster (3D too);
+    the solutions agree to round-off (BENCHMARKS.md)."""
+    from scipy.sparse.linalg import splu
+    return splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                options={"SymmetricMode": True})
 
 
 def lame_parameters_2d(youngs_modulus_pa: float, poisson_ratio: float, plane: str):
@@ -62,7 +74,6 @@ class PlaneElasticFE:
 
     def __init__(self, mesh2d: Mesh2D, youngs_modulus_pa: float, poisson_ratio: float, plane: str, clamped,
                  element_scale=None):
-        from scipy.sparse.linalg import splu
         from skfem import Basis, ElementTriP2, ElementVector, MeshTri
 
         self.plane = plane
@@ -77,7 +88,7 @@ class PlaneElasticFE:
         if self.D.size == 0:
             raise MeshError("PlaneElasticFE: no clamped dofs found")
         self.I = np.setdiff1d(np.arange(self.basis.N), self.D)
-        self.lu = splu(self.K[self.I][:, self.I].tocsc())
+        self.lu = factorise_spd(self.K[self.I][:, self.I])
 
     def line_load(self, facets, point, normal, half_width_m: float, intorder: int = 6):
         """Consistent nodal forces of a unit force per unit width along -normal, spread
