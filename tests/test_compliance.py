@@ -166,3 +166,19 @@ def test_frame_columns_are_tidy_and_name_their_units(pair):
     old = df.rename(columns={"slice_index": "slice_i", "load_slice_index": "slice_j", "slice_count": "n_slices"})
     assert np.array_equal(ToothCompliance.from_frame(old).interpolate("gear", [0.009]),
                           ToothCompliance.from_frame(df).interpolate("gear", [0.009]))
+
+
+def test_spd_factorisation_matches_pivoted_lu():
+    """solver.factorise_spd (symmetric ordering, no pivoting) solves an SPD system, several
+    right-hand sides at once, as the default pivoted LU does, to round-off."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import splu
+
+    from gear_core.compliance.solver import factorise_spd
+    n = 30
+    lap = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1])
+    A = (sp.kronsum(lap, lap) + 1e-3 * sp.eye(n * n)).tocsc()          # 2D Laplacian, SPD
+    b = np.random.default_rng(1).standard_normal((n * n, 3))
+    x = factorise_spd(A).solve(b)
+    assert np.abs(x - splu(A).solve(b)).max() < 1e-11 * np.abs(x).max()
+    assert np.linalg.norm(A @ x - b) < 1e-12 * np.linalg.norm(b)
