@@ -21,6 +21,19 @@ from .excitation import check_samples, fourier_coefficients, scaled_case
 from .parameters import damping_coefficient_n_s_per_m
 from .torsional import TorsionalBatch
 
+
+def periodic_table(values):
+    """(v, dv): Python lists of n + 1 entries for scalar linear interpolation of one mesh cycle of
+    n samples on a uniform phase grid phase_0 + j / n, periodic. With s = ((tau - phase_0) mod 1) n
+    and j = int(s), v(tau) = v[j] + dv[j] (s - j), dv[j] = v_{j+1} - v_j, v_n = v_0: the interpolant
+    ``np.interp`` gives on the samples tiled over three cycles, at the cost of a few float
+    operations (the right-hand sides of the references run it some million times). The last
+    entries repeat the first for s rounding up to n."""
+    v = np.asarray(values, dtype=float)
+    dv = np.roll(v, -1) - v
+    return np.append(v, v[0]).tolist(), np.append(dv, dv[0]).tolist()
+
+
 def floquet_multipliers(mesh_phase, stiffness_n_per_m, *, m_eq_kg, damping_ratio, mesh_frequency_hz,
                         steps_per_period=48, min_steps_per_cycle=None, excitation="linear", harmonics=40):
     """Monodromy matrices of the homogeneous linear equation m y'' + c y' + K(t) y = 0.
@@ -103,12 +116,9 @@ def solve_ivp_sweep(mesh_phase, stiffness_n_per_m, ste_m, *, pinion_teeth, m_eq_
     c = damping_coefficient_n_s_per_m(damping_ratio, kmean, m_eq_kg)
     delta = force_n / kmean
     bl = (np.inf if backlash_m is None else backlash_m) if contact_loss else 0.0
-    xp = np.concatenate([phase - 1, phase, phase + 1])
-    kp = np.tile(k, 3)
-    ep = np.tile(e, 3)
-
-    def contact(x):
-        return x - min(max(x, -bl), 0.0)
+    n, phase0 = phase.size, float(phase[0])
+    kv, dk = periodic_table(k)
+    ev, de = periodic_table(e)
 
     rows = []
     y = np.array([e[0] + force_n / k[0], 0.0])
@@ -118,10 +128,14 @@ def solve_ivp_sweep(mesh_phase, stiffness_n_per_m, ste_m, *, pinion_teeth, m_eq_
         atol = 1e-6 * delta * np.array([1.0, 2 * np.pi * fm])
 
         def rhs(t, z):
-            ph = (t * fm) % 1.0
-            kk = np.interp(ph, xp, kp)
-            ee = np.interp(ph, xp, ep)
-            return [z[1], (force_n - c * z[1] - kk * contact(z[0] - ee)) / m_eq_kg]
+            """(y', v') = (v, (F - c v - k(tau) f(y - e(tau))) / m_eq), tau = f_m t,
+            f(x) = x - clip(x, -backlash, 0); scalar float math (the solver calls it 12 times a step)."""
+            s = ((t * fm - phase0) % 1.0) * n
+            j = int(s)
+            r = s - j
+            y, v = z.tolist()
+            x = y - (ev[j] + de[j] * r)
+            return v, (force_n - c * v - (kv[j] + dk[j] * r) * (x - min(max(x, -bl), 0.0))) / m_eq_kg
 
         t0 = 0.0
         ncyc = 0
@@ -141,10 +155,11 @@ def solve_ivp_sweep(mesh_phase, stiffness_n_per_m, ste_m, *, pinion_teeth, m_eq_
         sol = solve_ivp(rhs, (t0, tev[-1]), y, method=method, t_eval=tev, rtol=rtol,
                         atol=atol, max_step=max_step)
         yy, vv = sol.y[:, :-1]
-        ph = (tev[:-1] * fm) % 1.0
-        kk = np.interp(ph, xp, kp)
-        ee = np.interp(ph, xp, ep)
-        fx = np.array([contact(v) for v in yy - ee])
+        s = ((tev[:-1] * fm - phase0) % 1.0) * n
+        j = s.astype(int)
+        kk = np.array(kv)[j] + np.array(dk)[j] * (s - j)
+        ee = np.array(ev)[j] + np.array(de)[j] * (s - j)
+        fx = yy - ee - np.clip(yy - ee, -bl, 0.0)
         acc = (force_n - c * vv - kk * fx) / m_eq_kg
         rows.append(dict(speed_rpm=sp, rms_acceleration_mps2=float(np.std(acc)),
                          dte_rms_um=float(np.std(yy) * 1e6), dte_pp_um=float(np.ptp(yy) * 1e6),
@@ -178,8 +193,10 @@ def solve_ivp_lateral_torsional(mesh_phase, stiffness_n_per_m, ste_m, structure,
     c_m = damping_coefficient_n_s_per_m(damping_ratio, float(k.mean()), m_eq_kg)
     C = mats.C + c_m * np.outer(mats.g, mats.g)
     minv = 1.0 / np.diag(mats.M)
-    xp = np.concatenate([phase - 1, phase, phase + 1])
-    kp, ep = np.tile(k, 3), np.tile(e, 3)
+    g, K, fp = mats.g, mats.K, force_n * mats.p
+    npts, phase0 = phase.size, float(phase[0])
+    kv, dk = periodic_table(k)
+    ev, de = periodic_table(e)
     ix = {d: i for i, d in enumerate(mats.dofs)}
     seats = {}
     for b, member in enumerate(("pinion", "gear")):
@@ -191,17 +208,22 @@ def solve_ivp_lateral_torsional(mesh_phase, stiffness_n_per_m, ste_m, structure,
         fm = sp * pinion_teeth / 60.0
 
         def rhs(t, state):
+            """(q', v') = (v, M^-1 (F p - C v - K q - w g)), w = k(tau) max(g.q - e(tau), 0), tau = f_m t,
+            with scalar interpolation (the solver calls it 12 times a step)."""
             q, v = state[:n], state[n:]
-            ph = (t * fm) % 1.0
-            x = mats.g @ q - np.interp(ph, xp, ep)
-            w = np.interp(ph, xp, kp) * max(x, 0.0)
-            return np.concatenate([v, minv * (force_n * mats.p - C @ v - mats.K @ q - w * mats.g)])
+            s = ((t * fm - phase0) % 1.0) * npts
+            j = int(s)
+            r = s - j
+            w = (kv[j] + dk[j] * r) * max(g @ q - (ev[j] + de[j] * r), 0.0)
+            return np.concatenate([v, minv * (fp - C @ v - K @ q - w * g)])
 
         z0 = z if continuation else np.zeros(2 * n)
-        sol = solve_ivp(rhs, (0.0, cycles / fm), z0, method=method, rtol=rtol, atol=1e-16,
-                        max_step=1.0 / (fm * max(64, phase.size)), dense_output=True)
         t = (cycles - 1 + np.arange(samples_per_cycle) / samples_per_cycle) / fm
-        acc = np.array([rhs(tt, zz)[n:] for tt, zz in zip(t, sol.sol(t).T)]).T
+        # the last cycle from the dense output of the steps it covers (t_eval), as sampling the dense
+        # output of the whole run would: same steps, no interpolant built for the other cycles
+        sol = solve_ivp(rhs, (0.0, cycles / fm), z0, method=method, rtol=rtol, atol=1e-16,
+                        max_step=1.0 / (fm * max(64, npts)), t_eval=np.append(t, cycles / fm))
+        acc = np.array([rhs(tt, zz)[n:] for tt, zz in zip(t, sol.y[:, :-1].T)]).T
         row = dict(speed_rpm=sp, rms_acceleration_mps2=float(np.std(acc[ix["pinion_torsion"]] - acc[ix["gear_torsion"]])))
         for member, (i, j, ca, sa) in seats.items():
             row[f"{member}_rms_acceleration_mps2"] = float(np.std(acc[i] * ca + acc[j] * sa))
