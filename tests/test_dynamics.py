@@ -220,3 +220,21 @@ def test_campbell_figure_takes_a_mesh_share_of_one_plus_round_off():
     fig = F.campbell_figure(modes, 20, [300.0, 30000.0])
     weights = sorted(line.get_linewidth() for line in fig.axes[0].get_lines() if line.get_ydata()[0] in (3000.0, 9000.0))
     assert weights[-1] == 3.0 and fig.axes[0].get_ylabel()
+
+
+@pytest.mark.parametrize("n, phase0", [(64, 0.0), (48, 0.3 / 48)])
+def test_periodic_table_is_the_interpolant_of_the_tiled_samples(n, phase0):
+    """The references' scalar interpolation equals np.interp on the samples tiled over three
+    cycles, at any phase (outside [0, 1) too, on the knots, just below 1)."""
+    from gear_core.dynamics.reference import periodic_table
+
+    rng = np.random.default_rng(1)
+    phase = phase0 + np.arange(n) / n
+    vals = rng.normal(size=n)
+    v, dv = periodic_table(vals)
+    xp = np.concatenate([phase - 1, phase, phase + 1])
+    taus = np.concatenate([rng.uniform(-2.0, 3.0, 500), phase, [1.0 - 1e-16, 1.0, -1e-300]])
+    for tau in taus:
+        s = ((tau - phase0) % 1.0) * n
+        j = int(s)
+        assert v[j] + dv[j] * (s - j) == pytest.approx(np.interp(tau % 1.0, xp, np.tile(vals, 3)), rel=1e-12, abs=1e-12)
