@@ -33,7 +33,8 @@ def run_suite(suite: str, spread: list[str]) -> dict:
     wall = time.perf_counter() - start
     last = out.strip().splitlines()[-1] if out.strip() else ""
     if os.waitstatus_to_exitcode(status) != 0:
-        sys.exit(f"bench_tests: pytest failed ({last})")
+        failed = [line for line in out.splitlines() if line.startswith(("FAILED", "ERROR"))]
+        sys.exit("\n".join([f"bench_tests: pytest failed ({last})", *failed]))
     return {"wall_s": round(wall, 1), "cpu_s": round(usage.ru_utime + usage.ru_stime, 1), "result": last}
 
 

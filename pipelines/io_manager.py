@@ -90,6 +90,10 @@ class GearStoreIOManager(dg.ConfigurableIOManager):
     def _root(self):
         return store.root(None if self.root is None else project_path(self.root))
 
+    def store_root(self):
+        """The store this IO manager writes the assets' tables to."""
+        return self._root()
+
     def handle_output(self, context: dg.OutputContext, obj) -> None:
         if obj is None:
             return

@@ -264,7 +264,8 @@ class Runner:
         return True
 
     def store_root(self) -> Path:
-        return self.resources["store"].path()
+        """The store the assets' tables go to (the root of the store IO manager)."""
+        return self.resources["io_manager"].store_root()
 
     def in_store(self, key: dg.AssetKey, partition: str | None, version: str) -> bool:
         """Whether the store holds the version the instance recorded for ``key``: a store emptied

@@ -499,6 +499,7 @@ def test_a_study_of_other_contact_code_is_not_resumed(monkeypatch, tmp_store, se
     from gear_core.optimize import LTCAEvaluator
 
     exp = load_experiment(PAPER)
+    exp = exp.model_copy(update={"ltca": exp.ltca.model_copy(update={"positions": 8})})   # the key, not the LTCA, is checked
     seed_compliance(exp)
     before = Problem.from_experiment(exp, LTCAEvaluator(exp)).key()
     monkeypatch.setattr(cache, "CONTACT_CODE_VERSION", cache.CONTACT_CODE_VERSION + "-next")

@@ -213,6 +213,7 @@ def test_sobol_indices_of_the_ishigami_function():
 
 
 # --------------------------------------------------------------------------- robust optimum
+@pytest.mark.slow
 def test_robust_optimum_is_no_worse_on_the_same_samples():
     """The robust study (P95 over 64 common samples, 240 TPE trials) and the three-condition
     study (eq. (1), 240 TPE trials) on a coarse model (16 positions x 10 slices): on the robust
