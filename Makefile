@@ -43,8 +43,11 @@ system-deps:
 	fi
 
 # The tests run on every core (pytest-xdist; tests/conftest.py keeps each module, and the tests of the
-# shared chain, on one worker). pytest exit 5 means no tests were collected: a failure, said out loud.
-PYTEST := $(BIN)/python -m pytest -q -n auto --dist loadgroup
+# shared chain, on one worker), with one worker more than cores to fill the time tests wait on their
+# subprocesses (command line runs, dagster dev, killed studies). pytest exit 5 means no tests were
+# collected: a failure, said out loud.
+WORKERS := $(shell echo $$(( $$(nproc) + 1 )))
+PYTEST := $(BIN)/python -m pytest -q -n $(WORKERS) --dist loadgroup
 
 test: $(STAMP) system-deps
 	@$(PYTEST); rc=$$?; \

@@ -1,5 +1,5 @@
 """Benchmark: how long the test suite takes, on every core (what ``make test`` runs: pytest-xdist,
-``-n auto --dist loadgroup``) against one process (``-p no:xdist``), side by side.
+one worker more than cores, ``--dist loadgroup``) against one process (``-p no:xdist``), side by side.
 
 ``python benchmarks/bench_tests.py [fast|all] [--no-baseline]``: ``fast`` is ``make test-fast``
 (``-m "not slow"``), ``all`` is ``make test``. Wall time and the CPU time of the pytest processes
@@ -17,7 +17,7 @@ from datetime import date
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-PARALLEL = ["-n", "auto", "--dist", "loadgroup"]
+PARALLEL = ["-n", str(os.cpu_count() + 1), "--dist", "loadgroup"]   # as the Makefile
 ONE_PROCESS = ["-p", "no:xdist"]
 
 

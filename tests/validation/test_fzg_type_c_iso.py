@@ -22,6 +22,8 @@ from gear_core.ltca.summary import edge_zone
 
 from helpers import ROOT
 
+pytestmark = pytest.mark.slow          # builds the tooth compliance of its own pair
+
 FZG_C = ROOT / "experiments" / "fzg_type_c" / "gear_set.toml"
 Z1, Z2, M, X1, X2, A, B = 16, 24, 4.5, 0.1817, 0.1715, 91.5, 14.0        # mm
 DA1, DA2 = 82.46, 118.36

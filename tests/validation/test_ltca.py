@@ -178,6 +178,7 @@ def test_rim_coupling_solve_matches_the_full_matrix_reference():
     assert free.lte_m[0] < fast.lte_m[0] - 1e-9
 
 
+@pytest.mark.slow
 def test_another_pair_profile_shifted_and_heavily_loaded():
     """Not the paper's pair: m = 2 mm, 23 / 41 teeth with profile shifts +0.2 / -0.1 at a
     non-standard centre distance, 18 mm face, 385 N/mm: the compliance builds, the load balance

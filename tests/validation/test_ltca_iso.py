@@ -13,6 +13,8 @@ from gear_core import ltca
 from gear_core.config import Design, parse_experiment
 from gear_core.ltca import iso6336
 
+pytestmark = pytest.mark.slow          # builds the tooth compliance of its own pair
+
 PAPER = "experiments/paper_2022/gear_set.toml"
 #: ISO's c' carries the empirical C_M = 0.8 (measured over theoretical stiffness of solid disc
 #: gears), which an elastic model has not: expected at 1 / C_M = 1.25 x ISO, within 5 % (c') and
