@@ -44,15 +44,11 @@ def chain(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def shared_compliance(tmp_path_factory):
-    """``compliance(exp)``: the tooth compliance of the experiment's macro-geometry
-    (gear_core.compliance.build_tooth_compliance at the file's face slices), built once per session.
-    Kept in memory and as Parquet in a folder that every worker of the session shares: the first
-    worker that needs it builds it while the others wait on its lock, then read the same numbers."""
-    import pandas as pd
-
-    from gear_core.cache import macro_geometry_key
-    from gear_core.compliance import ToothCompliance, build_tooth_compliance
-    from gear_core.geometry import pair_from_experiment
+    """``compliance(exp)``: the tooth compliance of the experiment's macro-geometry, built once per
+    session: kept in memory, and in a store that every worker of the session shares
+    (gear_core.cache.cached_compliance on it): the first worker that needs it builds it while the
+    others wait on its lock, then read it from that store."""
+    from gear_core.cache import cached_compliance, macro_geometry_key
 
     folder = tmp_path_factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
@@ -61,18 +57,12 @@ def shared_compliance(tmp_path_factory):
     folder.mkdir(exist_ok=True)
     built = {}
 
-    def compliance(exp) -> ToothCompliance:
+    def compliance(exp):
         key = macro_geometry_key(exp)
         if key not in built:
-            path = folder / f"{key}.parquet"
             with open(folder / f"{key}.lock", "w") as lock:
                 fcntl.flock(lock, fcntl.LOCK_EX)
-                if not path.exists():
-                    comp = build_tooth_compliance(pair_from_experiment(exp, check=False), *exp.elastic_constants(),
-                                                  exp.ltca.face_slices)
-                    comp.to_frame().to_parquet(path.with_suffix(".part"))
-                    path.with_suffix(".part").rename(path)
-            built[key] = ToothCompliance.from_frame(pd.read_parquet(path))
+                built[key] = cached_compliance(exp, store_root=folder / "store")
         return built[key]
 
     return compliance
