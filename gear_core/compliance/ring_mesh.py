@@ -15,12 +15,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from matplotlib.path import Path
 
 from ..geometry import Member
 from .energy import default_inner_radius_m
 from .sector_mesh import outline_right_to_left, rotate
-from .triangulation import Mesh2D, finish, resample, triangular_lattice, triangulate
+from .triangulation import Mesh2D, finish, polygon_inside, resample, triangular_lattice, triangulate
 
 
 def ring_size_function(member: Member, h_t: float, h_fl: float, growth: float, grade: float = 0.8,
@@ -98,12 +97,10 @@ def mesh_ring(member: Member, r_int: float | None = None, h_tooth: float | None 
     aa = np.linspace(0.0, 2 * math.pi, 2000)
     cx, cy = resample(-r_int * np.sin(aa), r_int * np.cos(aa), size)      # clockwise (a hole)
     inner = np.column_stack([cx[:-1], cy[:-1]])
-    poly = Path(np.vstack([outer, outer[:1]]))
+    in_outline = polygon_inside(outer)
 
     def inside(x, y):
-        pp = np.column_stack([np.ravel(x), np.ravel(y)])
-        ok = poly.contains_points(pp) & (np.hypot(pp[:, 0], pp[:, 1]) > r_int)
-        return ok.reshape(np.shape(x))
+        return in_outline(x, y) & (np.hypot(x, y) > r_int)
 
     ra = member.tip_radius_m
     interior = graded_lattice(size, h_fl, (-ra, ra), (-ra, ra), inside)

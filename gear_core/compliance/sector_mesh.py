@@ -13,11 +13,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from matplotlib.path import Path
 
 from ..geometry import Member, tooth_outline
 from .energy import default_inner_radius_m
-from .triangulation import Mesh2D, finish, resample, triangular_lattice, triangulate
+from .triangulation import Mesh2D, finish, polygon_inside, resample, triangular_lattice, triangulate
 
 
 def outline_right_to_left(member: Member):
@@ -107,10 +106,7 @@ def mesh_sector(member: Member, n_teeth: int = 9, r_int: float | None = None, h_
     h_fl = 0.035 * m if h_flank is None else h_flank
     size = _sector_size(member, h_t, h_fl, growth)
     boundary, a_left, a_right = _sector_boundary(member, n_teeth, r_int, size)
-    poly = Path(np.vstack([boundary, boundary[:1]]))
-
-    def inside(x, y):
-        return poly.contains_points(np.column_stack([x, y]))
+    inside = polygon_inside(boundary)
 
     interior = _sector_interior(member, size, h_t, h_fl, a_left, a_right, r_int)
     allp, t = triangulate([boundary], interior[inside(interior[:, 0], interior[:, 1])], size, inside, 8, "mesh_sector")

@@ -34,6 +34,33 @@ class Mesh2D:
     min_angle_deg: float
 
 
+def polygon_inside(loop):
+    """``inside(x, y)`` of the closed polygon ``loop`` (n, 2): matplotlib's point-in-polygon test
+    (Path.contains_points), asked only about the points between the circles about the origin
+    that the outline lies between. A point nearer the origin than every edge is on the origin's
+    side, one farther than every vertex is outside: the same answers, the cost of the exact test
+    paid only in that annulus (the teeth of a gear outline)."""
+    from matplotlib.path import Path
+
+    loop = np.asarray(loop, dtype=float)
+    poly = Path(np.vstack([loop, loop[:1]]))
+    a, d = loop, np.roll(loop, -1, axis=0) - loop
+    s = np.clip(-np.sum(a * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0.0, 1.0)
+    r_near = float(np.min(np.hypot(*(a + s[:, None] * d).T))) * (1 - 1e-9)   # origin to the nearest edge
+    r_far = float(np.max(np.hypot(*loop.T))) * (1 + 1e-9)
+    origin_inside = bool(poly.contains_point((0.0, 0.0)))
+
+    def inside(x, y):
+        pp = np.column_stack([np.ravel(x), np.ravel(y)])
+        r = np.hypot(pp[:, 0], pp[:, 1])
+        ok = np.where(r < r_near, origin_inside, False)
+        ring = (r >= r_near) & (r <= r_far)
+        ok[ring] = poly.contains_points(pp[ring])
+        return ok.reshape(np.shape(x))
+
+    return inside
+
+
 def resample(x, y, spacing_fn):
     """Resample a polyline with a local spacing spacing_fn(x, y) (keeps its end points)."""
     seg = np.hypot(np.diff(x), np.diff(y))
@@ -159,17 +186,11 @@ def finish(allp, t, r_int: float, min_angle_deg: float) -> Mesh2D:
 def mesh_polygon(vertices, h: float, min_angle_deg: float = 20.0) -> Mesh2D:
     """Uniform mesh of size h of a simple polygon (vertices (n, 2), counterclockwise): the same
     triangulation as the gear meshes, for bodies with a closed-form solution (a block)."""
-    from matplotlib.path import Path
-
     v = np.asarray(vertices, dtype=float)
     size = lambda x, y: np.full(np.shape(x), h)          # noqa: E731
     edges = [resample(np.array([a[0], b[0]]), np.array([a[1], b[1]]), size) for a, b in zip(v, np.roll(v, -1, axis=0))]
     loop = np.concatenate([np.column_stack(e)[:-1] for e in edges])
-    poly = Path(np.vstack([loop, loop[:1]]))
-
-    def inside(x, y):
-        return poly.contains_points(np.column_stack([np.ravel(x), np.ravel(y)])).reshape(np.shape(x))
-
+    inside = polygon_inside(loop)
     lo, hi = v.min(axis=0), v.max(axis=0)
     lattice = triangular_lattice(h, (lo[0], hi[0]), (lo[1], hi[1]))
     allp, t = triangulate([loop], lattice[inside(lattice[:, 0], lattice[:, 1])], size, inside, 8, "mesh_polygon")
