@@ -182,3 +182,33 @@ def test_spd_factorisation_matches_pivoted_lu():
     x = factorise_spd(A).solve(b)
     assert np.abs(x - splu(A).solve(b)).max() < 1e-11 * np.abs(x).max()
     assert np.linalg.norm(A @ x - b) < 1e-12 * np.linalg.norm(b)
+
+
+@pytest.mark.parametrize("scaled", [False, True])
+def test_elasticity_matrix_equals_the_scikit_fem_form(scaled):
+    """solver.elasticity_matrix (local matrices from batched basis gradients) is the matrix of
+    scikit-fem's linear_elasticity form (and of the same form with a per-element scale, the
+    stiffened ring of 'tooth_clamped_at_root') to round-off, on an unstructured P2 mesh."""
+    from skfem import Basis, BilinearForm, ElementTriP2, ElementVector, MeshTri, asm
+    from skfem.element import ElementTriP0
+    from skfem.helpers import ddot, sym_grad, trace
+    from skfem.models.elasticity import linear_elasticity
+
+    from gear_core.compliance.solver import elasticity_matrix, lame_parameters_2d
+    from gear_core.compliance.triangulation import mesh_polygon
+
+    mesh = mesh_polygon([(0.0, 0.0), (2.0, 0.0), (2.5, 1.0), (0.0, 1.5)], 0.2)
+    basis = Basis(MeshTri(mesh.p, mesh.t), ElementVector(ElementTriP2()))
+    lam, mu = lame_parameters_2d(E, NU, "strain")
+    scale = np.where(mesh.p[1, mesh.t].mean(axis=0) < 0.5, 1e6, 1.0) if scaled else None
+    if scaled:
+        @BilinearForm
+        def form(u, v, w):
+            eu, ev = sym_grad(u), sym_grad(v)
+            return w.scale * (2 * mu * ddot(eu, ev) + lam * trace(eu) * trace(ev))
+        ref = form.assemble(basis, scale=basis.with_element(ElementTriP0()).interpolate(scale))
+    else:
+        ref = asm(linear_elasticity(lam, mu), basis)
+    ours = elasticity_matrix(basis, lam, mu, scale)
+    assert ours.shape == ref.shape and abs(ours - ours.T).max() < 1e-14 * abs(ref).max()
+    assert abs(ours - ref).max() < 1e-14 * abs(ref).max()

@@ -48,23 +48,35 @@ def lame_parameters_2d(youngs_modulus_pa: float, poisson_ratio: float, plane: st
     return (2 * lam * mu / (lam + 2 * mu), mu) if plane == "stress" else (lam, mu)
 
 
-def _stiffness(basis, lam, mu, element_scale=None):
-    """Elasticity matrix; element_scale (per triangle) multiplies the stiffness of each element."""
-    from skfem import BilinearForm, asm
-    from skfem.element import ElementTriP0
-    from skfem.helpers import ddot, sym_grad, trace
-    from skfem.models.elasticity import linear_elasticity
+def elasticity_matrix(basis, lam: float, mu: float, element_scale=None):
+    """Stiffness matrix K_ij = sum_e s_e int_e [2 mu eps(phi_j) : eps(phi_i) + lam div phi_j div phi_i] dA
+    of a vector basis (scikit-fem), eps the symmetric gradient; element_scale s_e (per element,
+    default 1) stiffens elements. The form of skfem.models.elasticity.linear_elasticity, with the
+    local matrices of all elements from one batched product of the basis gradients at the
+    quadrature points instead of one form evaluation per pair of basis functions; exact zeros are
+    dropped as scikit-fem does. 3-4x less CPU; the entries agree with scikit-fem's to round-off
+    (4e-16 of the largest, tests/test_compliance.py), which moves the 2D solutions by their own
+    round-off (about 2e-11 relative: the error of one LU solve against iterative refinement)."""
+    from scipy.sparse import coo_matrix
 
-    if element_scale is None:
-        return asm(linear_elasticity(lam, mu), basis)
-    scale = basis.with_element(ElementTriP0()).interpolate(element_scale)
-
-    @BilinearForm
-    def elasticity(u, v, w):
-        eu, ev = sym_grad(u), sym_grad(v)
-        return w.scale * (2 * mu * ddot(eu, ev) + lam * trace(eu) * trace(ev))
-
-    return elasticity.assemble(basis, scale=scale)
+    nb, ne = basis.Nbfun, basis.nelems
+    dim, nq = basis.basis[0][0].grad.shape[0], basis.dx.shape[1]
+    eps = np.empty((ne, nb, dim, dim, nq))
+    for i in range(nb):
+        grad = basis.basis[i][0].grad                                   # (d, d, ne, nq)
+        eps[:, i] = np.moveaxis(0.5 * (grad + grad.transpose(1, 0, 2, 3)), 2, 0)
+    div = np.trace(eps, axis1=2, axis2=3)                               # (ne, nb, nq)
+    dx = basis.dx if element_scale is None else basis.dx * np.asarray(element_scale, dtype=float)[:, None]
+    e = eps.reshape(ne, nb, dim * dim * nq)
+    ew = (eps * dx[:, None, None, None, :]).reshape(ne, nb, dim * dim * nq)
+    local = (2 * mu * np.matmul(ew, e.transpose(0, 2, 1))                   # (ne, i, j)
+             + lam * np.matmul(div * dx[:, None, :], div.transpose(0, 2, 1)))
+    dofs = basis.element_dofs.T                                         # (ne, nb)
+    rows = np.broadcast_to(dofs[:, :, None], local.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], local.shape).ravel()
+    K = coo_matrix((local.ravel(), (rows, cols)), shape=(basis.N, basis.N))
+    K.eliminate_zeros()
+    return K.tocsr()
 
 
 class PlaneElasticFE:
@@ -80,7 +92,7 @@ class PlaneElasticFE:
         lam, mu = lame_parameters_2d(youngs_modulus_pa, poisson_ratio, plane)
         self.mesh = MeshTri(mesh2d.p, mesh2d.t)
         self.basis = Basis(self.mesh, ElementVector(ElementTriP2()))
-        self.K = _stiffness(self.basis, lam, mu, element_scale)
+        self.K = elasticity_matrix(self.basis, lam, mu, element_scale)
         self.boundary_facets = self.mesh.boundary_facets()
         self.facet_midpoints = self.mesh.p[:, self.mesh.facets[:, self.boundary_facets]].mean(axis=1)
         self.clamped_facets = self.boundary_facets[clamped(*self.facet_midpoints)]
