@@ -37,7 +37,7 @@ import numpy as np
 
 from .energy import load_geometry
 from .fe import LOAD_HALF_WIDTH_MODULES
-from .solver import ToothFE, factorise_spd
+from .solver import ToothFE, columnwise_solve, factorise_spd
 
 @lru_cache(maxsize=4)
 def _operators(fe: ToothFE, youngs_modulus_pa: float, poisson_ratio: float):
@@ -73,11 +73,11 @@ def face_section_terms(fe: ToothFE, youngs_modulus_pa: float, poisson_ratio: flo
     m = fe.member
     f = np.array([fe.load_vector(rho, LOAD_HALF_WIDTH_MODULES * m.module_m) for rho in roll]).T   # (nv, R)
     U = np.zeros_like(f)
-    U[fe.I] = fe.lu.solve(np.ascontiguousarray(f[fe.I]))
+    U[fe.I] = columnwise_solve(fe.lu, f[fe.I])
     free = ops["free"]
     warp = np.zeros((ops["M_v"].shape[0], roll.size))
-    warp[free] = ops["warping"].solve(np.ascontiguousarray(-(ops["G"] @ U)[free]))
-    poisson = ops["mass"].solve(np.ascontiguousarray(ops["D"] @ U))
+    warp[free] = columnwise_solve(ops["warping"], -(ops["G"] @ U)[free])
+    poisson = columnwise_solve(ops["mass"], ops["D"] @ U)
     poisson[np.setdiff1d(np.arange(poisson.shape[0]), free)] = 0.0
     V = np.stack([warp, poisson], axis=1)                               # (ns, 2, R)
     geo = load_geometry(m, roll)

@@ -39,6 +39,12 @@ def factorise_spd(A):
                 options={"SymmetricMode": True})
 
 
+def columnwise_solve(lu, b):
+    """lu.solve of each column of b (n, k) in turn: SuperLU's solve of k right-hand sides at once
+    costs about twice as much as k solves of one (the tooth models)."""
+    return np.column_stack([lu.solve(np.ascontiguousarray(b[:, k])) for k in range(b.shape[1])])
+
+
 def lame_parameters_2d(youngs_modulus_pa: float, poisson_ratio: float, plane: str):
     """Lame constants (lambda, mu) of the 2D model: plane strain as 3D, plane stress with
     lambda* = 2 lambda mu / (lambda + 2 mu)."""
@@ -101,13 +107,18 @@ class PlaneElasticFE:
             raise MeshError("PlaneElasticFE: no clamped dofs found")
         self.I = np.setdiff1d(np.arange(self.basis.N), self.D)
         self.lu = factorise_spd(self.K[self.I][:, self.I])
+        self._facet_bases = {}
 
     def line_load(self, facets, point, normal, half_width_m: float, intorder: int = 6):
         """Consistent nodal forces of a unit force per unit width along -normal, spread
-        semi-elliptically over +-half_width around ``point`` on the boundary ``facets``."""
+        semi-elliptically over +-half_width around ``point`` on the boundary ``facets`` (their
+        facet basis is kept for the next load on the same facets)."""
         from skfem import FacetBasis, LinearForm
         (x0, y0), (nx, ny) = (float(v) for v in point), (float(v) for v in normal)
-        fb = FacetBasis(self.mesh, self.basis.elem, facets=facets, intorder=intorder)
+        key = (intorder, np.asarray(facets).tobytes())
+        if key not in self._facet_bases:
+            self._facet_bases[key] = FacetBasis(self.mesh, self.basis.elem, facets=facets, intorder=intorder)
+        fb = self._facet_bases[key]
 
         @LinearForm
         def traction(v, w):
