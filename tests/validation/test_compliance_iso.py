@@ -8,7 +8,7 @@ import pytest
 
 from gear_core import contact as c
 from gear_core import geometry as g
-from gear_core.compliance import build_tooth_compliance, tooth_compliance_fe, tooth_compliance_pe
+from gear_core.compliance import tooth_compliance_fe, tooth_compliance_pe
 from gear_core.compliance.build import DEFAULT_METHOD
 from gear_core.config import load_experiment
 
@@ -32,8 +32,12 @@ def iso_6336_stiffness(z1, z2, x1, x2, eps_alpha, h_fp_over_m=1.25, alpha_pn_deg
 
 
 @pytest.fixture(scope="module")
-def ours():
-    pair = g.pair_from_experiment(load_experiment("experiments/paper_2022/gear_set.toml"))
+def ours(shared_compliance):
+    exp = load_experiment("experiments/paper_2022/gear_set.toml")
+    pair = g.pair_from_experiment(exp)
+    # the LTCA's compliance of this pair (DEFAULT_METHOD, the paper's E and nu: those of E, NU
+    # here): the session's build; q does not depend on the face slices
+    assert exp.elastic_constants() == ((E, E), (NU, NU))
     es = c.contact_modulus_pa(E, NU)
     aw = pair.operating_pressure_angle_rad
     w = LOAD_N_PER_MM * 1e3 / math.cos(aw)        # normal load per unit width, N/m
@@ -42,7 +46,8 @@ def ours():
     res = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ref = build_tooth_compliance(pair, E, NU, 1, method=DEFAULT_METHOD)
+        ref = shared_compliance(exp)
+        assert ref.method == DEFAULT_METHOD
         for method in ("pe", "fe", "reference"):
             if method == "reference":
                 q1 = {"total": ref.compliance_per_width("pinion", rolls)}

@@ -176,16 +176,18 @@ def test_split_table(split):
 
 
 @pytest.mark.parametrize("name", ["pinion", "gear"])
-def test_sector_with_clamped_cuts_is_stiffer_than_whole_gear(name):
+def test_sector_with_clamped_cuts_is_stiffer_than_whole_gear(curves, name):
     """Why the FE is the whole gear: a sector with clamped radial cuts over-stiffens the rim (at
     the lowest roll, 5 / 9 teeth against the whole gear: pinion 1.517 / 1.606 vs 1.616, gear
-    0.881 / 1.042 vs 1.163 e-11 m^2/N)."""
+    0.881 / 1.042 vs 1.163 e-11 m^2/N). The whole gear's value there is the first of ``curves``."""
     pair = g.pair_from_experiment(load_experiment("experiments/paper_2022/gear_set.toml"))
     m = getattr(pair, name)
     roll = [active_roll_range_m(pair, name)[0]]
+    whole_gear = curves[name][1]
+    assert whole_gear.roll_m.iloc[0] == roll[0]
+    ring = whole_gear.total.iloc[0]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ring = tooth_compliance_fe(m, E, NU, roll, body="ring").total.iloc[0]
         sector = tooth_compliance_fe(m, E, NU, roll, body="sector", n_teeth=5).total.iloc[0]
     assert sector < ring
 
