@@ -1,22 +1,32 @@
 """Benchmark: tooth compliance build (paper pair, 30 slices, 25 roll points per member; each build
 with its own 2D FE models: the face model's section terms need one per member even for 'pe') and the
 Boussinesq strip matrix for one LTCA call (3 conditions x 64 positions x 3 pairs, 30 slices),
-table interpolation vs direct quadrature baseline in the same process. Prints ONE JSON line."""
+table interpolation vs direct quadrature baseline in the same process. With ``--against REV`` the
+compliance package (gear_core/compliance) of git revision REV is built too, alternately with ours
+(wall and CPU, median of 3 each), and the largest relative difference of the two tables is
+printed. Prints ONE JSON line."""
 
+import argparse
+import importlib.util
+import io
 import json
 import statistics
+import subprocess
 import sys
+import tarfile
+import tempfile
 import time
 import warnings
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
 
 from gear_core import contact  # noqa: E402
 from gear_core import geometry as g  # noqa: E402
-from gear_core.compliance import build_tooth_compliance, fe  # noqa: E402
+from gear_core import compliance  # noqa: E402
 from gear_core.config import load_experiment  # noqa: E402
 
 
@@ -29,16 +39,69 @@ def timed(fn, repeats):
     return statistics.median(out)
 
 
-def main():
-    warnings.simplefilter("ignore")
-    exp = load_experiment(Path(__file__).resolve().parents[1] / "experiments/paper_2022/gear_set.toml")
-    pair = g.pair_from_experiment(exp)
-    def build(method):
-        fe._cached_model.cache_clear()          # every build pays its own 2D FE models
-        build_tooth_compliance(pair, 206e9, 0.3, 30, roll_points=25, method=method)
+def compliance_at_revision(rev: str):
+    """The package gear_core/compliance as of git revision ``rev``, imported as
+    gear_core.compliance_at_rev from a temporary copy (its relative imports reach the working
+    tree's gear_core)."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "gear_core/compliance"], check=True,
+                             capture_output=True).stdout
+    folder = Path(tempfile.mkdtemp()) / "gear_core" / "compliance"
+    tarfile.open(fileobj=io.BytesIO(archive)).extractall(folder.parents[1], filter="data")
+    spec = importlib.util.spec_from_file_location("gear_core.compliance_at_rev", folder / "__init__.py",
+                                                  submodule_search_locations=[str(folder)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
 
-    build_pe = timed(lambda: build("pe"), 3)
-    build_pe_fe = timed(lambda: build("pe_fe"), 1)
+
+def build(package, pair, method):
+    """One build with its own 2D FE models (the package's in-process caches emptied first):
+    (wall s, CPU s, table)."""
+    sys.modules[package.__name__ + ".fe"]._cached_model.cache_clear()
+    sys.modules[package.__name__ + ".face_section"]._operators.cache_clear()
+    t, c = time.perf_counter(), time.process_time()
+    table = package.build_tooth_compliance(pair, 206e9, 0.3, 30, roll_points=25, method=method).to_frame()
+    return time.perf_counter() - t, time.process_time() - c, table
+
+
+def largest_relative_difference(a, b):
+    """Largest |a - b| / |a| over the numeric entries of two tables (nonzero entries of a)."""
+    cols = [c for c in a.columns if a[c].dtype.kind == "f"]
+    x, y = a[cols].to_numpy(), b[cols].to_numpy()
+    ok = np.isfinite(x) & (x != 0)
+    return float(np.max(np.abs(x[ok] - y[ok]) / np.abs(x[ok])))
+
+
+def side_by_side(pair, method, other, repeats=3):
+    """Median wall and CPU of ``repeats`` builds of ours (and of ``other``, alternately)."""
+    runs = {"ours": [], "against": []}
+    for _ in range(repeats):
+        runs["ours"].append(build(compliance, pair, method))
+        if other is not None:
+            runs["against"].append(build(other, pair, method))
+    out = {f"build_{method}_s": round(statistics.median(r[0] for r in runs["ours"]), 2),
+           f"build_{method}_cpu_s": round(statistics.median(r[1] for r in runs["ours"]), 2)}
+    if other is not None:
+        out.update({
+            f"against_build_{method}_s": round(statistics.median(r[0] for r in runs["against"]), 2),
+            f"against_build_{method}_cpu_s": round(statistics.median(r[1] for r in runs["against"]), 2),
+            f"cpu_ratio_{method}_against_over_ours": round(statistics.median(r[1] for r in runs["against"])
+                                                           / statistics.median(r[1] for r in runs["ours"]), 2),
+            f"largest_relative_difference_{method}": largest_relative_difference(runs["against"][0][2],
+                                                                                 runs["ours"][0][2])})
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--against", metavar="REV", help="also build with gear_core/compliance of this git revision")
+    args = parser.parse_args()
+    warnings.simplefilter("ignore")
+    exp = load_experiment(ROOT / "experiments/paper_2022/gear_set.toml")
+    pair = g.pair_from_experiment(exp)
+    other = compliance_at_revision(args.against) if args.against else None
+    builds = {**side_by_side(pair, "pe_fe", other), **side_by_side(pair, "pe", other)}
     n = 30
     z = (np.arange(n) - (n - 1) / 2) * 4.07e-3 / n
     dz = 4.07e-3 / n
@@ -56,8 +119,7 @@ def main():
     print(json.dumps({
         "benchmark": "compliance",
         "date": time.strftime("%Y-%m-%d"),
-        "build_pe_s": round(build_pe, 4),
-        "build_pe_fe_s": round(build_pe_fe, 2),
+        **builds, **({"against": args.against} if args.against else {}),
         "strip_matrix_batch_576x30_ms": round(table * 1e3, 2),
         "strip_matrix_direct_quadrature_ms": round(baseline * 1e3, 1),
         "speedup_table_vs_direct": round(baseline / table, 1),
