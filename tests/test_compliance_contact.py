@@ -40,8 +40,12 @@ def test_strip_matrix_symmetric_for_equal_widths_and_batched():
 
 def test_long_strip_minus_depth_gives_weber_flattening():
     """3D Boussinesq approach of a long uniform strip minus the displacement at depth h of both
-    bodies equals Weber's plane-strain flattening (the reference-depth consistency)."""
-    n, length = 2001, 0.2
+    bodies equals Weber's plane-strain flattening (the reference-depth consistency).
+    The load is uniform, so the sum over the slices is the same strip for any slicing: 201
+    slices of 1 mm (b/dz = 0.05, a kernel point checked against quadrature above) give the
+    same difference from Weber as 2001 of 0.1 mm (3.0876e-6 relative both), and the kernel
+    table for 256 offsets instead of 2048 (0.5 s instead of 8 s of CPU)."""
+    n, length = 201, 0.2
     dz = length / n
     z = (np.arange(n) - (n - 1) / 2) * dz
     es = c.contact_modulus_pa(E, NU)
