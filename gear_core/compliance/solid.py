@@ -47,7 +47,7 @@ from ..geometry import Member, involute_point
 from .energy import ComplianceError, default_inner_radius_m, load_geometry
 from .face import face_layers
 from .sector_mesh import mesh_sector
-from .solver import PlaneElasticFE, bore_and_cuts, factorise_spd, unit_resultant
+from .solver import PlaneElasticFE, bore_and_cuts, columnwise_solve, elasticity_matrix, factorise_spd, unit_resultant
 
 
 def extrude_tets(p2, t2, z_nodes):
@@ -92,8 +92,8 @@ class ToothSolidFE:
                  n_slices: int, layers_per_slice: int = 1, n_teeth: int = 1, inner_radius_m: float | None = None,
                  h_tooth: float = 0.2, h_flank: float = 0.1, growth: float = 0.5,
                  contact_width_m: float | None = None, overhang_layers: int = 3):
-        from skfem import Basis, ElementTetP2, ElementVector, MeshTet, asm
-        from skfem.models.elasticity import lame_parameters, linear_elasticity
+        from skfem import Basis, ElementTetP2, ElementVector, MeshTet
+        from skfem.models.elasticity import lame_parameters
 
         t0 = time.perf_counter()
         if n_slices < 1 or layers_per_slice < 1:
@@ -113,7 +113,7 @@ class ToothSolidFE:
         self.mesh = mesh
         self.basis = Basis(mesh, ElementVector(ElementTetP2()), intorder=2)   # exact for P2 stiffness
         lam, mu = lame_parameters(youngs_modulus_pa, poisson_ratio)
-        K = asm(linear_elasticity(lam, mu), self.basis)
+        K = elasticity_matrix(self.basis, lam, mu)
         bf = mesh.boundary_facets()
         fc = mesh.p[:, mesh.facets[:, bf]].mean(axis=1)
         fr = np.hypot(fc[0], fc[1])
@@ -189,7 +189,7 @@ class ToothSolidFE:
         normal force on slice j at roll rho; points: name -> (x, y, dx, dy) in the section."""
         F = self.load_vectors(roll_m)
         U = np.zeros_like(F)
-        U[self.I] = self.lu.solve(np.ascontiguousarray(F[self.I]))
+        U[self.I] = columnwise_solve(self.lu, F[self.I])
         return {name: self._slice_average(U, *(float(v) for v in pt)) for name, pt in points.items()}
 
     def influence(self, roll_m: float) -> SolidResult:

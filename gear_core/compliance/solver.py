@@ -54,29 +54,36 @@ def lame_parameters_2d(youngs_modulus_pa: float, poisson_ratio: float, plane: st
     return (2 * lam * mu / (lam + 2 * mu), mu) if plane == "stress" else (lam, mu)
 
 
-def elasticity_matrix(basis, lam: float, mu: float, element_scale=None):
-    """Stiffness matrix K_ij = sum_e s_e int_e [2 mu eps(phi_j) : eps(phi_i) + lam div phi_j div phi_i] dA
-    of a vector basis (scikit-fem), eps the symmetric gradient; element_scale s_e (per element,
-    default 1) stiffens elements. The form of skfem.models.elasticity.linear_elasticity, with the
-    local matrices of all elements from one batched product of the basis gradients at the
-    quadrature points instead of one form evaluation per pair of basis functions; exact zeros are
-    dropped as scikit-fem does. 3-4x less CPU; the entries agree with scikit-fem's to round-off
-    (4e-16 of the largest, tests/test_compliance.py), which moves the 2D solutions by their own
-    round-off (about 2e-11 relative: the error of one LU solve against iterative refinement)."""
+def elasticity_matrix(basis, lam: float, mu: float, element_scale=None, chunk_values: int = 1 << 22):
+    """Stiffness matrix K_ij = sum_e s_e int_e [2 mu eps(phi_j) : eps(phi_i) + lam div phi_j div phi_i] dV
+    of a vector basis (scikit-fem, 2D or 3D), eps the symmetric gradient; element_scale s_e (per
+    element, default 1) stiffens elements. The form of skfem.models.elasticity.linear_elasticity,
+    with the local matrices of a block of elements (about ``chunk_values`` strain values at a time)
+    from one batched product of the basis gradients at the quadrature points instead of one form
+    evaluation per pair of basis functions; exact zeros are dropped as scikit-fem does. 3-4x less
+    CPU on the 2D tooth models; the entries agree with scikit-fem's to round-off (4e-16 of the
+    largest, tests/test_compliance.py), which moves the 2D solutions by their own round-off (about
+    2e-11 relative: the error of one LU solve against iterative refinement)."""
     from scipy.sparse import coo_matrix
 
     nb, ne = basis.Nbfun, basis.nelems
-    dim, nq = basis.basis[0][0].grad.shape[0], basis.dx.shape[1]
-    eps = np.empty((ne, nb, dim, dim, nq))
-    for i in range(nb):
-        grad = basis.basis[i][0].grad                                   # (d, d, ne, nq)
-        eps[:, i] = np.moveaxis(0.5 * (grad + grad.transpose(1, 0, 2, 3)), 2, 0)
-    div = np.trace(eps, axis1=2, axis2=3)                               # (ne, nb, nq)
-    dx = basis.dx if element_scale is None else basis.dx * np.asarray(element_scale, dtype=float)[:, None]
-    e = eps.reshape(ne, nb, dim * dim * nq)
-    ew = (eps * dx[:, None, None, None, :]).reshape(ne, nb, dim * dim * nq)
-    local = (2 * mu * np.matmul(ew, e.transpose(0, 2, 1))                   # (ne, i, j)
-             + lam * np.matmul(div * dx[:, None, :], div.transpose(0, 2, 1)))
+    grads = [basis.basis[i][0].grad for i in range(nb)]                 # (d, d, ne, nq) each
+    dim, nq = grads[0].shape[0], grads[0].shape[-1]
+    scale = np.ones(ne) if element_scale is None else np.asarray(element_scale, dtype=float)
+    local = np.empty((ne, nb, nb))
+    step = max(1, chunk_values // (nb * dim * dim * nq))
+    for lo in range(0, ne, step):
+        sl = slice(lo, min(lo + step, ne))
+        eps = np.empty((sl.stop - lo, nb, dim, dim, nq))
+        for i, grad in enumerate(grads):
+            g = grad[:, :, sl]
+            eps[:, i] = np.moveaxis(0.5 * (g + g.transpose(1, 0, 2, 3)), 2, 0)
+        div = np.trace(eps, axis1=2, axis2=3)                           # (e, nb, nq)
+        dx = basis.dx[sl] * scale[sl, None]
+        e = eps.reshape(eps.shape[0], nb, -1)
+        ew = (eps * dx[:, None, None, None, :]).reshape(eps.shape[0], nb, -1)
+        local[sl] = (2 * mu * np.matmul(ew, e.transpose(0, 2, 1))      # (e, i, j)
+                     + lam * np.matmul(div * dx[:, None, :], div.transpose(0, 2, 1)))
     dofs = basis.element_dofs.T                                         # (ne, nb)
     rows = np.broadcast_to(dofs[:, :, None], local.shape).ravel()
     cols = np.broadcast_to(dofs[:, None, :], local.shape).ravel()
