@@ -129,8 +129,15 @@ def _delaunay_inside(allp, inside, n_boundary):
 
 
 def _missing_segments(t, segs):
-    edges = {(min(i, j), max(i, j)) for a_, b_ in ((0, 1), (1, 2), (2, 0)) for i, j in zip(t[:, a_], t[:, b_])}
-    return np.array([(min(i, j), max(i, j)) not in edges for i, j in segs])
+    """Which boundary segments (index pairs) are not an edge of the triangles t (each edge as
+    one integer key of its sorted point indices)."""
+    base = int(max(t.max(initial=0), segs.max(initial=0))) + 1
+
+    def keys(i, j):
+        return np.minimum(i, j).astype(np.int64) * base + np.maximum(i, j)
+
+    edges = np.concatenate([keys(t[:, a], t[:, b]) for a, b in ((0, 1), (1, 2), (2, 0))])
+    return ~np.isin(keys(segs[:, 0], segs[:, 1]), edges)
 
 
 def _split_segments(loops, missing):
