@@ -7,14 +7,9 @@ compliance package (gear_core/compliance) of git revision REV is built too, alte
 printed. Prints ONE JSON line."""
 
 import argparse
-import importlib.util
-import io
 import json
 import statistics
-import subprocess
 import sys
-import tarfile
-import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -28,6 +23,7 @@ from gear_core import contact  # noqa: E402
 from gear_core import geometry as g  # noqa: E402
 from gear_core import compliance  # noqa: E402
 from gear_core.config import load_experiment  # noqa: E402
+from revision import package_at_revision  # noqa: E402
 
 
 def timed(fn, repeats):
@@ -37,22 +33,6 @@ def timed(fn, repeats):
         fn()
         out.append(time.perf_counter() - t)
     return statistics.median(out)
-
-
-def compliance_at_revision(rev: str):
-    """The package gear_core/compliance as of git revision ``rev``, imported as
-    gear_core.compliance_at_rev from a temporary copy (its relative imports reach the working
-    tree's gear_core)."""
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "gear_core/compliance"], check=True,
-                             capture_output=True).stdout
-    folder = Path(tempfile.mkdtemp()) / "gear_core" / "compliance"
-    tarfile.open(fileobj=io.BytesIO(archive)).extractall(folder.parents[1], filter="data")
-    spec = importlib.util.spec_from_file_location("gear_core.compliance_at_rev", folder / "__init__.py",
-                                                  submodule_search_locations=[str(folder)])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 def build(package, pair, method):
@@ -100,7 +80,7 @@ def main():
     warnings.simplefilter("ignore")
     exp = load_experiment(ROOT / "experiments/paper_2022/gear_set.toml")
     pair = g.pair_from_experiment(exp)
-    other = compliance_at_revision(args.against) if args.against else None
+    other = package_at_revision(args.against, "gear_core/compliance") if args.against else None
     builds = {**side_by_side(pair, "pe_fe", other), **side_by_side(pair, "pe", other)}
     n = 30
     z = (np.arange(n) - (n - 1) / 2) * 4.07e-3 / n
