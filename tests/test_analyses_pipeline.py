@@ -79,6 +79,8 @@ def test_tolerance_tables_agree_with_their_samples(chain):
     assert set(sens["tolerance"]) == {"horizontal_misalignment_deg", "vertical_misalignment_deg", "tip_relief_amount_um",
                                       "tip_relief_length_mm", "crowning_um"}
     assert _has_inline_png(_metadata(chain, "tolerance_analysis"), "pplte_distribution")
+    sens_meta = _metadata(chain, "tolerance_sensitivity")
+    assert all(_has_inline_png(sens_meta, f"sensitivity_{d}") for d in ANALYSED["paper"])   # one figure per design
 
 
 def test_tolerances_of_zero_width_give_the_nominal_ltca(chain):

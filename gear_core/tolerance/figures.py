@@ -50,7 +50,9 @@ def sensitivity_png(sensitivity: pd.DataFrame, design: str) -> bytes:
     ax.barh(y - 0.2, rows["first_order"], height=0.4, label="first order $S_i$")
     ax.barh(y + 0.2, rows["total"], height=0.4, label="total $S_{Ti}$")
     ax.set_yticks(y, rows["tolerance"])
+    values = rows[["first_order", "total"]].to_numpy(float)
+    ax.set_xlim(min(0.0, 1.1 * values.min(initial=0.0)), max(1.0, 1.05 * values.max(initial=0.0)))  # shares: 0..1
     ax.set_xlabel("share of the PPLTE variance (-)")
     ax.set_title(f"Which tolerance drives the PPLTE scatter: {design}")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="best", fontsize=8)
     return _png(fig)

@@ -20,7 +20,7 @@ from gear_core import cache
 from gear_core import store as gear_store
 from gear_core.compliance import ToothCompliance
 from gear_core.tolerance import ToleranceModel, analyse, has_tolerances
-from gear_core.tolerance.figures import pplte_distribution_png
+from gear_core.tolerance.figures import pplte_distribution_png, sensitivity_png
 from gear_core.tolerance.robust import TOLERANCE_CODE_VERSION
 
 from ..designs import analysed
@@ -46,7 +46,8 @@ CODE_VERSION = f"tolerance-{TOLERANCE_CODE_VERSION}/contact-{cache.CONTACT_CODE_
             "One row per design and Monte Carlo sample: the deviations drawn (key units) and the "
             "sample's LTCA figures."),
         "tolerance_sensitivity": (
-            "First-order and total Sobol indices of the PPLTE per design and tolerance."),
+            "First-order and total Sobol indices of the PPLTE per design and tolerance. Figure per "
+            "design: the indices as bars (which tolerance drives the PPLTE scatter)."),
     }),
 )
 def tolerance(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame, optimum_design: pd.DataFrame,
@@ -70,4 +71,8 @@ def tolerance(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame,
                               "elapsed_s": sum(r.elapsed_s for r in results), **p95,
                               **figures({"pplte_distribution": path})}, "tolerance_analysis")
     yield versioned(samples, None, "tolerance_samples")
-    yield versioned(sens, {"table": md_table(sens)}, "tolerance_sensitivity")
+    sens_version = gear_store.version_of(sens)
+    sens_figures = {f"sensitivity_{d}": store.write_file("tolerance_sensitivity", sens_version, f"sensitivity_{d}.png",
+                                                         sensitivity_png(sens, d), name).path
+                    for d in sens["design"].unique()}
+    yield versioned(sens, {"table": md_table(sens), **figures(sens_figures)}, "tolerance_sensitivity")
