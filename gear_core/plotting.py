@@ -1,5 +1,5 @@
-"""Matplotlib without a display (the Agg backend) and a figure as PNG bytes: what every figure of
-gear_core is returned as, so that the CLI writes it to a file and the assets store it."""
+"""Matplotlib without a display (the Agg backend), and the one way a figure of gear_core becomes
+a PNG (:func:`png_bytes`: the resolution and bounding box of every stored or written figure)."""
 
 from __future__ import annotations
 
@@ -16,9 +16,14 @@ def pyplot():
     return plt
 
 
-def png_bytes(fig, dpi: int = 110) -> bytes:
-    """The figure as PNG bytes (tight bounding box); the figure is closed."""
+#: resolution of every PNG figure (dots per inch)
+DPI = 120
+
+
+def png_bytes(fig, dpi: int = DPI) -> bytes:
+    """The figure as PNG bytes (tight bounding box, no software stamp, so the same figure gives
+    the same bytes); the figure is closed."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
     pyplot().close(fig)
     return buf.getvalue()

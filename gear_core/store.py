@@ -504,11 +504,12 @@ def write_file(asset: str, version: str, name: str, data, *, experiment: str | N
     return FileResult(final, not published)
 
 
-def write_figure(asset: str, version: str, name: str, fig, *, dpi: int = 120, experiment: str | None = None,
+def write_figure(asset: str, version: str, name: str, fig, *, experiment: str | None = None,
                  store_root=None) -> FileResult:
-    """Save a matplotlib figure as PNG beside a version (``name`` with or without ``.png``)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    """Save a matplotlib figure as PNG (gear_core.plotting.png_bytes) beside a version (``name``
+    with or without ``.png``); the figure is closed."""
+    from .plotting import png_bytes
+
     if not name.endswith(".png"):
         name += ".png"
-    return write_file(asset, version, name, buf.getvalue(), experiment=experiment, store_root=store_root)
+    return write_file(asset, version, name, png_bytes(fig), experiment=experiment, store_root=store_root)

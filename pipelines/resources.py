@@ -30,13 +30,8 @@ class StoreResource(dg.ConfigurableResource):
         return store.write_file(asset, version, name, data, experiment=experiment, store_root=self.path())
 
     def write_figure(self, asset: str, version: str, name: str, fig, experiment: str | None = None) -> store.FileResult:
-        """The figure as PNG beside the version, and the figure closed."""
-        import matplotlib.pyplot as plt
-
-        try:
-            return store.write_figure(asset, version, name, fig, experiment=experiment, store_root=self.path())
-        finally:
-            plt.close(fig)
+        """The figure as PNG beside the version (gear_core.store.write_figure), and the figure closed."""
+        return store.write_figure(asset, version, name, fig, experiment=experiment, store_root=self.path())
 
 
 def make_resources(store_root: str | None = None, experiment_folders: str = "") -> dict:

@@ -118,7 +118,3 @@ def load_sweep_figure(sweep: pd.DataFrame) -> plt.Figure:
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
-
-
-def close(fig) -> None:
-    plt.close(fig)

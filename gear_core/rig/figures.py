@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
+from ..plotting import png_bytes  # noqa: E402
 from .curves import design_curve  # noqa: E402
 
 __all__ = ["design_colours", "plot_rms_over_speed", "plot_speed_frequency_map", "plot_test_vs_simulation",
@@ -42,8 +43,7 @@ def _speed_limits(speeds) -> tuple[float, float]:
 def _save(fig, path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    path.write_bytes(png_bytes(fig))
     return path
 
 
