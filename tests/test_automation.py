@@ -1,6 +1,6 @@
 """Automation of the gearcore code location, evaluated with Dagster's test helpers.
 
-- declarative automation (dagster.evaluate_automation_conditions on an instance_for_test, events
+- declarative automation (dagster.evaluate_automation_conditions on an instance in memory, events
   reported without running anything, over the assets each test is about): a part of one
   experiment file with a new content hash requests the cheap assets that read it, of that
   experiment only, and never the Optuna studies or the dynamic sweep; a part written again with
@@ -66,8 +66,9 @@ OPERATING = ("ltca", "ltca_lte", "ltca_pair_load", "ltca_load_distribution", "ri
 
 
 def _instance():
-    instance = dg.instance_for_test()
-    return instance
+    """A Dagster instance in memory: the evaluations ask it for the experiments' partitions
+    thousands of times, which an instance on SQLite files answers with a new connection each."""
+    return dg.DagsterInstance.ephemeral()
 
 
 def test_every_asset_has_its_declared_policy():
