@@ -55,7 +55,7 @@ def test_runner_recomputes_only_what_changed(tmp_path):
     src = tmp_path / "input.txt"
     src.write_text("1.2 2.6")
     defs = _toy_defs(src, tmp_path / "store")
-    with dg.instance_for_test() as instance:
+    with dg.DagsterInstance.ephemeral() as instance:      # in memory: the runs' events are the cost here
         instance.add_dynamic_partitions("experiments", ["x"])
         _bring(defs, instance)
         assert CALLS == ["parsed", "rounded", "costly"]
