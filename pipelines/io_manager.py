@@ -29,6 +29,7 @@ warnings.filterwarnings("ignore", message="Parameter `data_version` of initializ
                         category=dg.BetaWarning)
 
 _LOADED: dict[tuple[str, str], dict[str, str]] = {}   # (run_id, step_key) -> {input name: version}
+_DEPS: dict[tuple[str, str], dict[str, str | None]] = {}   # (run_id, step_key) -> {dependency: version recorded}
 _LOCK = threading.Lock()
 
 
@@ -50,6 +51,14 @@ def _step(context) -> tuple[str, str] | None:
         return step.run_id, step.step.key
     except Exception:   # noqa: BLE001 - a context built outside a run (build_*_context)
         return None
+
+
+def _outputs(context) -> set:
+    """The asset keys the step of ``context`` materialises (empty outside a run)."""
+    try:
+        return set(context.step_context.get_output_asset_keys())
+    except Exception:   # noqa: BLE001 - a context built outside a run
+        return set()
 
 
 def _instance(context):
@@ -106,10 +115,15 @@ class GearStoreIOManager(dg.ConfigurableIOManager):
         with _LOCK:
             inputs = dict(_LOADED.get(ids, {})) if ids else {}
         instance = _instance(context)
+        with _LOCK:     # the outputs of one step share their dependencies: each is asked for once
+            known = _DEPS.setdefault(ids, {}) if ids else {}
+        own = _outputs(context)
         for dep in (spec.deps if spec is not None else []):
             name = store_name(dep.asset_key)
             if name not in inputs and not any(k.startswith(name + "@") for k in inputs):
-                version = recorded_version(instance, dep.asset_key, experiment)
+                version = known.get(name) if name in known else recorded_version(instance, dep.asset_key, experiment)
+                if dep.asset_key not in own:      # another output of this step: asked again
+                    known[name] = version
                 if version is not None:
                     inputs[name] = version
         result = store.write(store_name(context.asset_key), obj, experiment=experiment, inputs=inputs,

@@ -96,6 +96,7 @@ class Runner:
         self.keys = self._with_ancestors({dg.AssetKey.from_user_string(s) for s in select}) if select \
             else set(self.specs)
         self.done: dict[tuple[dg.AssetKey, str | None], str] = {}
+        self._latest: dict = {}         # (key, partition) -> latest materialisation, during one pass of stale()
         self.checks: list[tuple[str, str | None, bool, dg.AssetCheckSeverity]] = []   # (check, experiment, passed, severity)
         self.t0 = time.perf_counter()
 
@@ -125,9 +126,22 @@ class Runner:
         return out
 
     # ------------------------------------------------------------------ status
+    def latest(self, key: dg.AssetKey, partition: str | None):
+        """The latest materialisation of ``key`` (of ``partition``), asked of the instance once per
+        pass of :meth:`stale` (nothing is materialised during a pass; its assets share inputs)."""
+        if (key, partition) not in self._latest:
+            self._latest[(key, partition)] = latest_materialization(self.instance, key, partition)
+        return self._latest[(key, partition)]
+
+    def version(self, key: dg.AssetKey, partition: str | None) -> str | None:
+        """The store version the latest materialisation of ``key`` (of ``partition``) recorded."""
+        mat = self.latest(key, partition)
+        value = None if mat is None else mat.metadata.get("version")
+        return None if value is None else str(value.value)
+
     def status(self, key: dg.AssetKey, partition: str | None, pending) -> str | None:
         """Why ``key`` (of ``partition``) must be materialised, or None when it is up to date."""
-        mat = latest_materialization(self.instance, key, partition)
+        mat = self.latest(key, partition)
         if mat is None:
             return "missing"
         version = mat.metadata.get("version")
@@ -145,19 +159,19 @@ class Runner:
         changed = []
         for dep in self.parents(key):
             if self.specs[dep].partitions_def is None or partition is not None:
-                current = recorded(self.instance, dep, partition)
+                current = self.version(dep, partition)
                 if current is not None and inputs.get(store_name(dep)) != current:
                     changed.append(store_name(dep))
             else:   # an input over every experiment (experiment_summary)
                 for p in self.instance.get_dynamic_partitions(PARTITIONS.name):
-                    current = recorded(self.instance, dep, p)
+                    current = self.version(dep, p)
                     if current is not None and inputs.get(f"{store_name(dep)}@{p}") != current:
                         changed.append(f"{store_name(dep)}@{p}")
         return f"input changed: {', '.join(sorted(changed))}" if changed else None
 
     def stale(self, keys, partition, pending, ran=()) -> dict:
         """{key: why} of the keys to materialise: not run in this stage already, not failed."""
-        out = {}
+        out, self._latest = {}, {}
         for k in keys:
             if k in ran or self.done.get((k, partition), "materialised") != "materialised":
                 continue
@@ -173,6 +187,7 @@ class Runner:
         return {key} if ad.can_subset else set(ad.keys)
 
     def execute(self, keys: set, partition: str | None) -> bool:
+        self._latest = {}               # the run records new materialisations
         selection = sorted(keys, key=str)
         tags = run_tags()
         names = {k.to_user_string() for k in keys}
