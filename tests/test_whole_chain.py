@@ -137,9 +137,10 @@ def test_editing_one_file_reruns_only_that_experiment_and_nothing_mixes(chain, t
         assert requested == {(a, "variant") for a in ("ltca", "ltca_lte", "ltca_pair_load", "ltca_load_distribution")}
 
         # the report rebuilt before the studies of the new torque: the provenance check fails loudly
+        # (the cheap chain of the new torque: the LTCA; geometry, TCA and compliance do not read
+        # [operating], the automation above requests none of them)
         job = defs.resolve_implicit_global_asset_job_def()
-        cheap = ["tooth_geometry", "tca", "tooth_compliance", "ltca", "ltca_lte", "ltca_pair_load",
-                 "ltca_load_distribution", "report"]
+        cheap = ["ltca", "ltca_lte", "ltca_pair_load", "ltca_load_distribution", "report"]
         res = job.execute_in_process(instance=instance, partition_key="variant", raise_on_error=False,
                                      asset_selection=[dg.AssetKey(a) for a in cheap])
         ev = {e.check_name: e for e in res.get_asset_check_evaluations()}["report_inputs_consistent"]
