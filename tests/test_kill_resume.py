@@ -14,11 +14,8 @@ from gear_core import store
 
 from helpers import ROOT
 
-#: 16 x 21 = 336 designs: four chunks of the grid's checkpoint (100 designs, a few milliseconds each),
-#: so that the kill lands after the first checkpoint with two chunks to spare before the end (the
-#: test checks the resume, not the grid's resolution)
-GRID = ("tip_relief_amount_um = { low = 5, high = 7, step = 1 }", "tip_relief_amount_um = { low = 5, high = 20, step = 1 }")
-DESIGNS = 16 * 21
+#: 26 x 21 = 546 designs: six chunks of the grid's checkpoint (100 designs)
+GRID = ("tip_relief_amount_um = { low = 5, high = 7, step = 1 }", "tip_relief_amount_um = { low = 5, high = 30, step = 1 }")
 LENGTHS = ("tip_relief_length_mm = { low = 0.8, high = 0.84 }", "tip_relief_length_mm = { low = 0.8, high = 1.0 }")
 
 
@@ -56,11 +53,11 @@ def test_killed_grid_is_marked_failed_and_resumes(chain, tmp_path):
     while _kept(cache_dir) < 100 or {p.name for p in cache_dir.glob("*.parquet")} == before:
         assert proc.poll() is None, (tmp_path / "first.log").read_text()[-3000:]
         assert time.monotonic() < deadline, "the grid kept nothing in 600 s"
-        time.sleep(0.05)
+        time.sleep(0.5)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     kept = _kept(cache_dir)
-    assert 100 <= kept < DESIGNS
+    assert 100 <= kept < 546
     with c.instance() as instance:
         killed = [r for r in instance.get_runs() if r.status == dg.DagsterRunStatus.STARTED]
         assert len(killed) == 1                                    # nothing told the instance it ended
@@ -75,6 +72,6 @@ def test_killed_grid_is_marked_failed_and_resumes(chain, tmp_path):
                                                                     asset_partitions=["paper"]), limit=1).records[0]
         meta = mat.asset_materialization.metadata
     assert meta["reused_evaluations"].value >= kept                 # resumed, not started afresh
-    assert meta["n_designs"].value == DESIGNS
+    assert meta["n_designs"].value == 546
     grid = store.load("objective_grid", experiment="paper", store_root=c.store)
-    assert grid.drop_duplicates(["tip_relief_amount_um", "la_index"]).shape[0] == DESIGNS
+    assert grid.drop_duplicates(["tip_relief_amount_um", "la_index"]).shape[0] == 546
