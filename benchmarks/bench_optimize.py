@@ -3,7 +3,10 @@
 * 2000-trial weighted-sum study, NSGA-II and TPE, on the analytic evaluator (Optuna + journal
   storage overhead alone), trials per second; target: under 120 s.
 * The grid's checkpoint: one atomic save of the whole evaluation cache (3926 designs x 3
-  conditions), the most a chunk's save costs.
+  conditions), the most a chunk's save costs, and loading it back (what a resumed grid and the
+  ``objective_grid`` asset do first).
+* The whole grid on the analytic evaluator (the cost of the grid's own bookkeeping), CPU s;
+  ``--grid-only`` measures the grid and the checkpoint alone.
 * ``--workers 2`` speed-up: the same study with an evaluator that costs ``--delay`` s per design
   (default 0.03 s, about one LTCA evaluation), 1 worker (baseline) vs 2 workers, same process.
 * With the real LTCA (unless ``--quick``): the cost of one evaluation (3 conditions), the full
@@ -45,6 +48,13 @@ def timed(fn, repeats=1):
     return statistics.median(times), out
 
 
+def cpu_time(fn) -> float:
+    """CPU seconds of this process spent in ``fn()``."""
+    t0 = time.process_time()
+    fn()
+    return time.process_time() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--trials", type=int, default=2000)
@@ -53,6 +63,7 @@ def main() -> None:
     ap.add_argument("--speedup-trials", type=int, default=400)
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="skip the real-LTCA figures")
+    ap.add_argument("--grid-only", action="store_true", help="only the analytic grid and its checkpoint")
     args = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="bench-opt-"))
     os.environ["GEARCORE_STORE"] = str(tmp / "store")
@@ -67,20 +78,24 @@ def main() -> None:
         s = run_study(prob, sampler=sampler, n_trials=n, seed=2022, storage=url, workers=workers)
         return s, prob
 
-    for sampler in ("nsga2", "tpe"):
+    for sampler in () if args.grid_only else ("nsga2", "tpe"):
         t, (s, _) = timed(lambda: study(sampler, AnalyticEvaluator(), args.trials, 1), args.repeats)
         out[f"{sampler}_study_s"] = round(t, 2)
         out[f"{sampler}_trials_per_s"] = round(args.trials / t, 1)
         out[f"{sampler}_best_objective"] = round(s.best_value, 5)
 
-    slow = AnalyticEvaluator(delay_s=args.delay)
-    t1, _ = timed(lambda: study("nsga2", slow, args.speedup_trials, 1), args.repeats)
-    t2, _ = timed(lambda: study("nsga2", slow, args.speedup_trials, args.workers), args.repeats)
-    out["speedup"] = {"delay_s": args.delay, "trials": args.speedup_trials,
-                      "one_worker_s": round(t1, 2), f"{args.workers}_workers_s": round(t2, 2),
-                      "ratio": round(t1 / t2, 2)}
-    tg, grid = timed(lambda: evaluate_grid(Problem.from_experiment(exp, AnalyticEvaluator())))
+    if not args.grid_only:
+        slow = AnalyticEvaluator(delay_s=args.delay)
+        t1, _ = timed(lambda: study("nsga2", slow, args.speedup_trials, 1), args.repeats)
+        t2, _ = timed(lambda: study("nsga2", slow, args.speedup_trials, args.workers), args.repeats)
+        out["speedup"] = {"delay_s": args.delay, "trials": args.speedup_trials,
+                          "one_worker_s": round(t1, 2), f"{args.workers}_workers_s": round(t2, 2),
+                          "ratio": round(t1 / t2, 2)}
+    tg, grid = timed(lambda: evaluate_grid(Problem.from_experiment(exp, AnalyticEvaluator())), args.repeats)
     out["analytic_grid_s"] = round(tg, 2)
+    tg, grid = timed(lambda: cpu_time(lambda: evaluate_grid(Problem.from_experiment(exp, AnalyticEvaluator()))),
+                     args.repeats)
+    out["analytic_grid_cpu_s"] = round(grid, 2)
     # the grid's checkpoint: one save of the whole evaluation cache (what each chunk costs at most)
     prob = Problem.from_experiment(exp, AnalyticEvaluator())
     evaluate_grid(prob)
@@ -90,6 +105,11 @@ def main() -> None:
         full.merge(prob.cache.new_entries())      # every entry: a cache without a path keeps them as new
         saves.append(timed(full.save)[0])
     out["grid_checkpoint_save_s"] = round(statistics.median(saves), 3)
+    out["grid_checkpoint_load_s"] = round(statistics.median(
+        timed(lambda: EvaluationCache(tmp / "checkpoint-0.parquet"))[0] for _ in range(7)), 3)
+    if args.grid_only:
+        print(json.dumps(out))
+        return
 
     if not args.quick:
         try:

@@ -67,12 +67,15 @@ class EvaluationCache:
 
     def update_from_table(self, df: pd.DataFrame, mark_new: bool = True) -> None:
         cols = [c for c in VALUE_COLUMNS if c in df.columns]
-        for (ca, idx), grp in df.groupby(["tip_relief_amount_um", "la_index"], sort=False):
+        known = set(self._data)                   # points already held are kept as they are
+        # row by row over plain lists (a groupby with a table per point costs ~100 times more)
+        rows = zip(df["tip_relief_amount_um"].tolist(), df["la_index"].tolist(), df["condition"].tolist(),
+                   *(df[c].tolist() for c in cols))
+        for ca, idx, cond, *values in rows:
             key = (int(ca), int(idx))
-            if key in self._data:
+            if key in known:
                 continue
-            self._data[key] = {str(r["condition"]): {c: float(r[c]) for c in cols}
-                               for r in grp.to_dict("records")}
+            self._data.setdefault(key, {})[str(cond)] = {c: float(v) for c, v in zip(cols, values)}
             if mark_new:
                 self._new.add(key)
 

@@ -195,8 +195,13 @@ class Problem:
         col = self.pplte_column
         if col not in df.columns:
             raise EvaluationError(f"the evaluator gave no {col!r} column")
-        cols = [c for c in dict.fromkeys((*VALUE_COLUMNS, col)) if c in df.columns]
-        out = {str(r["condition"]): {c: float(r[c]) for c in cols} for r in df.to_dict("records")}
+        names = list(df.columns)
+        at = {c: names.index(c) for c in dict.fromkeys(("condition", *VALUE_COLUMNS, col)) if c in names}
+        cols = list(at)[1:]
+        # rows as lists (DataFrame.to_dict("records") costs ~25 times more: it is most of the
+        # grid's time on a cheap evaluator)
+        out = {str(r[at["condition"]]): {c: float(r[at[c]]) for c in cols}
+               for r in df.to_numpy(dtype=object).tolist()}
         missing = [c for c in self.conditions if c not in out]
         if missing:
             raise EvaluationError(f"the evaluator gave no row for condition(s) {missing}")
