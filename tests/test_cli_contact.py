@@ -1,32 +1,40 @@
-"""`gearcore tca` and `gearcore ltca` through `python -m gear_core` in a subprocess."""
+"""`gearcore tca`, `gearcore ltca` and `gearcore load-sweep`: each command runs once through
+`python -m gear_core` in a subprocess (the entry point), the other checks call
+gear_core.cli.main in-process (the same parser and functions, without an interpreter start)."""
 
 import json
+import logging
 import os
 import subprocess
 import sys
 
 import pytest
 
+from gear_core.cli import main
+
 from helpers import EXPERIMENT, ROOT
-
-
-@pytest.fixture(scope="module")
-def store(tmp_path_factory):
-    """One store for the LTCA commands of this module: the compliance is built once."""
-    return tmp_path_factory.mktemp("store")
-
-
-def help_keys(command):
-    """The JSON keys listed in ``gearcore COMMAND --help``."""
-    res = run(command, "--help", store=ROOT / "unused-store")
-    assert res.returncode == 0, res.stderr
-    return {line.split(":")[0].strip().split(".")[-1] for line in res.stdout.split("JSON keys")[1].splitlines()[1:]}
 
 
 def run(*args, store):
     env = {**os.environ, "GEARCORE_STORE": str(store)}
     return subprocess.run([sys.executable, "-m", "gear_core", *map(str, args)], capture_output=True,
                           text=True, cwd=ROOT, timeout=300, env=env)
+
+
+def cli(capsys, *args):
+    """``gearcore ARGS`` in-process: exit code, stdout, stderr."""
+    rc = main([*map(str, args)])
+    captured = capsys.readouterr()
+    return rc, captured.out, captured.err
+
+
+def help_keys(capsys, command):
+    """The JSON keys listed in ``gearcore COMMAND --help``."""
+    with pytest.raises(SystemExit) as done:
+        main([command, "--help"])
+    assert done.value.code == 0
+    out = capsys.readouterr().out
+    return {line.split(":")[0].strip().split(".")[-1] for line in out.split("JSON keys")[1].splitlines()[1:]}
 
 
 def test_tca_json_keys(tmp_path):
@@ -41,10 +49,11 @@ def test_tca_json_keys(tmp_path):
     assert out["conditions"]["vertical"]["contact_centre_offset_mm"] < -0.1
 
 
-def test_ltca_json_keys_and_compliance_cached_in_the_store(store):
-    res = run("ltca", EXPERIMENT, "--design", "paper_optimum", "--json", store=store)
-    assert res.returncode == 0, res.stderr
-    out = json.loads(res.stdout)
+def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, caplog):
+    caplog.set_level(logging.INFO, logger="gearcore")
+    rc, stdout, err = cli(capsys, "ltca", EXPERIMENT, "--design", "paper_optimum", "--json")
+    assert rc == 0, err
+    out = json.loads(stdout)
     assert isinstance(out["elapsed_s"], float)
     for cond in out["conditions"].values():
         for key in ("pplte_um", "pplte_elastic_um", "mean_mesh_stiffness_n_per_m", "max_contact_pressure_mpa",
@@ -55,28 +64,37 @@ def test_ltca_json_keys_and_compliance_cached_in_the_store(store):
         assert cond["tip_edge_load_share"] == 0.0 and cond["corner_contact"] is False   # relieved tips
         assert 0.0 <= cond["max_edge_pressure_mpa"] < cond["max_contact_pressure_mpa"]   # crowned: ends unloaded
         assert "max_corner_pressure_mpa" not in cond
-    assert list((store / "tooth_compliance").glob("*.parquet"))
-    # a second run with another micro-geometry reuses the cached compliance
-    again = run("ltca", EXPERIMENT, "--design", "original", "--json", store=store)
-    assert again.returncode == 0, again.stderr
-    assert len(list((store / "tooth_compliance").glob("*.parquet"))) == 1
+    # the first run built the compliance and stored it
+    assert "building the tooth compliance" in caplog.text
+    stored = list((tmp_store / "tooth_compliance").glob("*.parquet"))
+    assert stored
+    # a second run with another micro-geometry reuses the cached compliance: no build, no new file
+    caplog.clear()
+    rc, _, err = cli(capsys, "ltca", EXPERIMENT, "--design", "original", "--json")
+    assert rc == 0, err
+    assert "building the tooth compliance" not in caplog.text
+    assert list((tmp_store / "tooth_compliance").glob("*.parquet")) == stored and len(stored) == 1
     # --help lists every key the command prints
     keys = set(out) | {k for cond in out["conditions"].values() for k in cond}
-    assert keys - {"conditions"} <= help_keys("ltca")
+    assert keys - {"conditions"} <= help_keys(capsys, "ltca")
 
 
-def test_tca_help_lists_its_json_keys(tmp_path):
-    res = run("tca", EXPERIMENT, "--design", "original", "--json", store=tmp_path)
-    out = json.loads(res.stdout)
+def test_tca_help_lists_its_json_keys(tmp_store, capsys):
+    rc, stdout, err = cli(capsys, "tca", EXPERIMENT, "--design", "original", "--json")
+    assert rc == 0, err
+    out = json.loads(stdout)
     keys = set(out) | {k for cond in out["conditions"].values() for k in cond}
-    assert keys - {"conditions"} <= help_keys("tca")
+    assert keys - {"conditions"} <= help_keys(capsys, "tca")
 
 
-def test_load_sweep_json(store):
-    res = run("load-sweep", EXPERIMENT, "--design", "paper_optimum", "--torques-nmm", "100,329,900", "--json",
-              store=store)
-    assert res.returncode == 0, res.stderr
-    out = json.loads(res.stdout)
+def test_load_sweep_json(tmp_store, capsys, seed_compliance):
+    from gear_core.config import load_experiment
+
+    seed_compliance(load_experiment(EXPERIMENT))        # the sweep is checked here, the compliance cache above
+    rc, stdout, err = cli(capsys, "load-sweep", EXPERIMENT, "--design", "paper_optimum", "--torques-nmm", "100,329,900",
+                          "--json")
+    assert rc == 0, err
+    out = json.loads(stdout)
     assert out["torques_nmm"] == [100.0, 329.0, 900.0]
     assert set(out["conditions"]) == {"ideal", "horizontal", "vertical"}
     for cond in out["conditions"].values():
@@ -84,8 +102,8 @@ def test_load_sweep_json(store):
             assert len(cond[key]) == 3 and all(v > 0 for v in cond[key])
         assert cond["max_contact_pressure_mpa"] == sorted(cond["max_contact_pressure_mpa"])   # grows with load
     keys = set(out) | {k for cond in out["conditions"].values() for k in cond}
-    assert keys - {"conditions"} <= help_keys("load-sweep")
-    bad = run("load-sweep", EXPERIMENT, "--design", "paper_optimum", "--torques-nmm", "100,-3", store=store)
+    assert keys - {"conditions"} <= help_keys(capsys, "load-sweep")
+    bad = run("load-sweep", EXPERIMENT, "--design", "paper_optimum", "--torques-nmm", "100,-3", store=tmp_store)
     assert bad.returncode == 2 and "--torques-nmm" in bad.stderr
 
 
