@@ -56,6 +56,12 @@ def journal(tmp_path, name="study"):
     return f"journal:{tmp_path / (name + '.log')}"
 
 
+#: for the tests of what a sampler finds rather than of how the study is stored: Optuna's
+#: in-memory storage (the journal file costs ~4 ms of CPU and ~25 ms of fsync per trial here);
+#: the journal itself is checked by the resume, kill, worker and command-line tests
+MEMORY = "memory"
+
+
 # --------------------------------------------------------------------------- problem, eq. (1)
 
 
@@ -152,9 +158,9 @@ def test_bad_storage_url(problem):
 # --------------------------------------------------------------------------- studies
 
 
-def test_nsga2_gets_within_one_percent_of_the_grid(paper, grid, tmp_path):
-    prob = Problem.from_experiment(paper, AnalyticEvaluator())
-    study = run_study(prob, sampler="nsga2", n_trials=800, seed=2022, storage=journal(tmp_path))
+def test_nsga2_gets_within_one_percent_of_the_grid(problem, grid):
+    prob = problem                              # its cache holds the grid's evaluations: the sampler is checked
+    study = run_study(prob, sampler="nsga2", n_trials=800, seed=2022, storage=MEMORY)
     table = trials_table(study, prob, sampler="nsga2")
     assert table["trial"].nunique() == 800 and set(table["condition"]) == {"ideal", "horizontal", "vertical"}
     cmp = compare_with_grid({"nsga2": table}, grid).iloc[0]
@@ -169,8 +175,8 @@ def test_nsga2_gets_within_one_percent_of_the_grid(paper, grid, tmp_path):
     assert np.allclose(per["tip_relief_length_mm"] * 100, np.round(per["tip_relief_length_mm"] * 100))
 
 
-def test_tpe_runs_and_improves(problem, tmp_path):
-    study = run_study(problem, sampler="tpe", n_trials=60, seed=1, storage=journal(tmp_path))
+def test_tpe_runs_and_improves(problem):
+    study = run_study(problem, sampler="tpe", n_trials=60, seed=1, storage=MEMORY)
     assert len(study.trials) == 60
     assert study.best_value < 1.2
 
@@ -208,11 +214,13 @@ def test_failed_evaluation_is_recorded_and_the_study_goes_on(paper, tmp_path):
     assert (table.loc[table["state"] == "FAIL", "fail_reason"] != "").all()
 
 
-def test_constraints_through_set_constraint(paper, grid, tmp_path):
+def test_constraints_through_set_constraint(problem, grid):
     # pressure = 950 + 4 Ca + 60 La: the unconstrained optimum (6, 0.83) gives 1023.8 MPa
     exp = experiment(max_contact_pressure_mpa=1010.0)
-    prob = Problem.from_experiment(exp, AnalyticEvaluator())
-    study = run_study(prob, n_trials=300, seed=2, storage=journal(tmp_path))
+    # the same evaluator as the module's problem: its evaluations (the whole grid) serve this one,
+    # which scores them against its own limit
+    prob = Problem.from_experiment(exp, AnalyticEvaluator(), cache=problem.cache)
+    study = run_study(prob, n_trials=300, seed=2, storage=MEMORY)
     best = study.best_trial
     assert best.constraints["max_contact_pressure"] <= 0
     assert max(v["max_contact_pressure_mpa"] for v in best.user_attrs["values"].values()) <= 1010.0
@@ -224,12 +232,12 @@ def test_constraints_through_set_constraint(paper, grid, tmp_path):
     assert trials_table(study, prob)["constraint_max_contact_pressure"].notna().all()
 
 
-def test_multi_objective_pareto_front_is_non_dominated_and_holds_each_design_once(tmp_path):
+def test_multi_objective_pareto_front_is_non_dominated_and_holds_each_design_once():
     """The analytic stand-in's three PPLTEs conflict by construction (offset condition centres):
     the front is non-dominated among all trials, each distinct design once, one knee."""
     names = ["pplte_um.ideal", "pplte_um.horizontal", "pplte_um.vertical"]
     prob = Problem.from_experiment(experiment(pareto_objectives=names), AnalyticEvaluator())
-    study = run_study(prob, mode="multi", n_trials=200, seed=4, storage=journal(tmp_path))
+    study = run_study(prob, mode="multi", n_trials=200, seed=4, storage=MEMORY)
     assert isinstance(study.sampler, optuna.samplers.NSGAIISampler)
     assert len(study.directions) == 3
     front = pareto_table(study, prob)
@@ -384,7 +392,7 @@ GRID_SCRIPT = textwrap.dedent("""
 """)
 
 
-def test_killed_grid_resumes_from_what_it_evaluated(paper, tmp_path):
+def test_killed_grid_resumes_from_what_it_evaluated(paper, grid, tmp_path):
     """The grid saves its cache after every chunk: after a SIGKILL in the middle, a rerun
     evaluates only the designs not saved, and the result equals an uninterrupted grid."""
     from gear_core.optimize import EvaluationCache
@@ -401,11 +409,11 @@ def test_killed_grid_resumes_from_what_it_evaluated(paper, tmp_path):
     evaluator = AnalyticEvaluator()
     prob = Problem.from_experiment(paper, evaluator, cache=EvaluationCache(path))
     calls_before, seen = evaluator.calls, []
-    grid = evaluate_grid(prob, chunk_designs=500, progress=lambda done, total, s: seen.append((done, total)))
+    resumed = evaluate_grid(prob, chunk_designs=500, progress=lambda done, total, s: seen.append((done, total)))
     assert evaluator.calls - calls_before == 3926 - saved             # only what was not saved
     assert seen[0] == (saved + 500, 3926) and seen[-1] == (3926, 3926)  # progress per chunk
-    fresh = evaluate_grid(Problem.from_experiment(paper, AnalyticEvaluator()))
-    assert np.array_equal(grid["objective"].to_numpy(), fresh["objective"].to_numpy())
+    # equal to the uninterrupted grid (the module's, of a fresh problem)
+    assert np.array_equal(resumed["objective"].to_numpy(), grid["objective"].to_numpy())
     assert len(EvaluationCache(path)) == 3926
 
 
@@ -418,9 +426,10 @@ def test_grid_on_two_workers_equals_one(paper, grid):
 # --------------------------------------------------------------------------- outputs
 
 
-def test_optimize_experiment_outputs_and_toml_round_trip(paper, tmp_path):
+def test_optimize_experiment_outputs_and_toml_round_trip(paper, problem, grid):
+    # the module problem's cache (the same evaluator) holds the grid's evaluations: the outputs are checked
     res = optimize_experiment(paper, evaluator=AnalyticEvaluator(), trials=400, grid=True,
-                              storage=journal(tmp_path), multi_trials=150)
+                              storage=MEMORY, multi_trials=150, cache=problem.cache)
     s = res.summary()
     assert set(s["best"]) >= {"tip_relief_amount_um", "tip_relief_length_mm", "objective", "pplte_um"}
     assert set(s["best"]["pplte_um"]) == {"ideal", "horizontal", "vertical"}
