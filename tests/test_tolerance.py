@@ -227,6 +227,8 @@ def test_robust_objective_is_the_p95_on_common_samples(small):
 
 
 # --------------------------------------------------------------------------- command line
+# `gearcore tolerance --help` runs through `python -m gear_core` (the entry point); the other
+# command-line tests call gear_core.cli.main in-process (the same parser and functions).
 def run_cli(*args, store):
     env = {**os.environ, "GEARCORE_STORE": str(store)}
     return subprocess.run([sys.executable, "-m", "gear_core", *map(str, args)], capture_output=True, text=True,
@@ -243,22 +245,29 @@ def test_cli_help_lists_the_json_keys(tmp_path):
 
 @pytest.mark.parametrize("args, words", [(("--design", "nope"), "no design 'nope'"),
                                          (("--design", "original", "--samples", "1"), "--samples must be >= 2")])
-def test_cli_bad_input_exits_2_with_one_line(tmp_path, args, words):
-    res = run_cli("tolerance", EXPERIMENT, *args, store=tmp_path)
-    assert res.returncode == 2 and res.stderr.count("\n") == 1 and words in res.stderr
+def test_cli_bad_input_exits_2_with_one_line(tmp_store, capsys, args, words):
+    from gear_core.cli import main
+
+    rc = main(["tolerance", str(EXPERIMENT), *args])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and words in err
 
 
-def test_cli_json(tmp_path, seed_compliance):
-    text = EXPERIMENT.read_text() + "\n[ltca]\npositions = 12\nface_slices = 8\n"
+def test_cli_json(tmp_path, tmp_store, seed_compliance, capsys):
+    from gear_core.cli import main
+
+    # 12 positions: a short analysis; the paper's face slices: the compliance the session shares
+    text = EXPERIMENT.read_text() + "\n[ltca]\npositions = 12\n"
     if "[tolerances]" not in text:
         text += "\n[tolerances]\nhorizontal_misalignment_deg = { uniform_half_range = 0.06 }\n"
     path = tmp_path / "case.toml"
     path.write_text(text)
-    seed_compliance(load_experiment(path), tmp_path / "store")
-    res = run_cli("tolerance", path, "--design", "paper_optimum", "--samples", "8", "--seed", "3",
-                  "--sensitivity-samples", "4", "--json", store=tmp_path / "store")
-    assert res.returncode == 0, res.stderr
-    out = json.loads(res.stdout)
+    seed_compliance(load_experiment(path))
+    rc = main(["tolerance", str(path), "--design", "paper_optimum", "--samples", "8", "--seed", "3",
+               "--sensitivity-samples", "4", "--json"])
+    captured = capsys.readouterr()
+    assert rc == 0, captured.err
+    out = json.loads(captured.out)
     assert out["samples"] == 8 and out["seed"] == 3 and out["design"] == "paper_optimum"
     assert set(out["pplte_um"]) == {"mean", "std", "p50", "p95", "max"}
     assert set(out["max_contact_pressure_mpa"]) == {"p95", "max"}
@@ -271,9 +280,12 @@ def test_has_tolerances_is_whether_the_file_has_the_table():
     assert has_tolerances(experiment()) and not has_tolerances(without)
 
 
-def test_cli_refuses_a_file_without_tolerances(tmp_path):
+def test_cli_refuses_a_file_without_tolerances(tmp_path, tmp_store, capsys):
+    from gear_core.cli import main
+
     text = EXPERIMENT.read_text()
     path = tmp_path / "case.toml"
     path.write_text(text[:text.index("\n[tolerances]")])
-    res = run_cli("tolerance", path, "--design", "original", store=tmp_path / "store")
-    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "no [tolerances] table" in res.stderr
+    rc = main(["tolerance", str(path), "--design", "original"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "no [tolerances] table" in err
