@@ -1,10 +1,14 @@
-"""`gearcore geometry` through `python -m gear_core` in a subprocess."""
+"""`gearcore geometry`: once through `python -m gear_core` in a subprocess (the entry point), the
+other checks through gear_core.cli.main in-process (the same parser and functions)."""
 
 import json
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import pytest
+
+from gear_core.cli import main
 
 from helpers import EXPERIMENT, ROOT
 
@@ -12,6 +16,21 @@ from helpers import EXPERIMENT, ROOT
 def run(*args):
     return subprocess.run([sys.executable, "-m", "gear_core", *map(str, args)], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
+
+
+@pytest.fixture
+def cli(capsys):
+    """``cli(ARGS)``: ``gearcore ARGS`` in-process, as ``returncode``, ``stdout``, ``stderr``
+    (``--help`` exits through argparse: its code is the return code)."""
+    def call(*args):
+        try:
+            rc = main([*map(str, args)])
+        except SystemExit as done:
+            rc = done.code
+        captured = capsys.readouterr()
+        return SimpleNamespace(returncode=rc, stdout=captured.out, stderr=captured.err)
+
+    return call
 
 
 def test_geometry_json_has_the_design_keys():
@@ -30,8 +49,8 @@ def test_geometry_json_has_the_design_keys():
     assert out["gear"]["tip_diameter_mm"] == pytest.approx(60.0)
 
 
-def test_geometry_human_summary():
-    res = run("geometry", EXPERIMENT)
+def test_geometry_human_summary(cli):
+    res = cli("geometry", EXPERIMENT)
     assert res.returncode == 0, res.stderr
     assert "contact_ratio" in res.stdout and "pinion" in res.stdout
     with pytest.raises(json.JSONDecodeError):
@@ -50,12 +69,12 @@ def test_geometry_human_summary():
      "pinion.bore_diameter_mm: 30 mm"),
     ("center_distance_mm = 39.0", "center_distance_mm = 41.5", "no contact"),
 ])
-def test_bad_file_exits_2_with_one_line_naming_the_key(tmp_path, old, new, names):
+def test_bad_file_exits_2_with_one_line_naming_the_key(tmp_path, cli, old, new, names):
     bad = tmp_path / "bad.toml"
     text = EXPERIMENT.read_text()
     assert old in text
     bad.write_text(text.replace(old, new, 1))
-    res = run("geometry", bad, "--json")
+    res = cli("geometry", bad, "--json")
     assert res.returncode == 2
     assert res.stdout == ""
     lines = res.stderr.strip().splitlines()
@@ -63,23 +82,25 @@ def test_bad_file_exits_2_with_one_line_naming_the_key(tmp_path, old, new, names
     assert names in lines[0] and str(bad) in lines[0]
 
 
-def test_missing_file_exits_2(tmp_path):
-    res = run("geometry", tmp_path / "nope.toml")
+def test_missing_file_exits_2(tmp_path, cli):
+    res = cli("geometry", tmp_path / "nope.toml")
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1
     assert "nope.toml" in res.stderr
 
 
-def test_geometry_of_the_fzg_type_c_file_without_a_design_named_original():
-    res = run("geometry", ROOT / "experiments" / "fzg_type_c" / "gear_set.toml", "--json")
+def test_geometry_of_the_fzg_type_c_file_without_a_design_named_original(cli):
+    res = cli("geometry", ROOT / "experiments" / "fzg_type_c" / "gear_set.toml", "--json")
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
     assert out["pair"]["contact_ratio"] == pytest.approx(1.4375, abs=1e-4)
     assert "a tight mesh" in res.stderr and len(res.stderr.strip().splitlines()) == 1
 
 
-def test_help_lists_every_json_key():
-    out = json.loads(run("geometry", EXPERIMENT, "--json").stdout)
-    text = run("geometry", "--help").stdout
+def test_help_lists_every_json_key(cli):
+    out = json.loads(cli("geometry", EXPERIMENT, "--json").stdout)
+    help = cli("geometry", "--help")
+    assert help.returncode == 0
+    text = help.stdout
     keys = {"experiment", "file", *out["pair"], *out["pinion"], *out["gear"]}
     assert set(out) == {"experiment", "file", "pair", "pinion", "gear"}
     missing = [k for k in keys if k not in text.split()]
