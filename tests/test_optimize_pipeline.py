@@ -74,9 +74,12 @@ def test_materialize_optimisation_chain(tmp_path):
 
 def test_grid_evaluations_persist_per_objective(tmp_path):
     """objective_grid keeps its evaluations per objective (Problem.key): materialised again after
-    an edit of another design, it reuses all 3926; an edit of the objective (a weight) starts
-    afresh."""
+    an edit of another design, it reuses all of them; an edit of the objective (a weight) starts
+    afresh. On C_a 5..9 um x L_a 0.50..1.00 mm (5 x 51 = 255 designs): the reuse is checked, not
+    the grid (test_materialize_optimisation_chain has the paper's)."""
     root = tmp_path / "store"
+    small = (("{ low = 5, high = 30, step = 1 }", "{ low = 5, high = 9, step = 1 }"),
+             ("{ low = 0.5, high = 2.0 }", "{ low = 0.5, high = 1.0 }"))
 
     def reused(path):
         folder = tmp_path / path.stem
@@ -85,9 +88,9 @@ def test_grid_evaluations_persist_per_objective(tmp_path):
         meta = _materialise(root, folder, ["objective_grid"], {"workers": 1, "evaluator": "analytic"})
         return meta["objective_grid"]["reused_evaluations"].value
 
-    assert reused(EXPERIMENT) == 0
-    other_design = experiment_with(tmp_path, ("amount_um = 6.0, length_mm = 0.83", "amount_um = 7.0, length_mm = 0.83"),
+    assert reused(experiment_with(tmp_path, *small, name="small.toml")) == 0
+    other_design = experiment_with(tmp_path, *small, ("amount_um = 6.0, length_mm = 0.83", "amount_um = 7.0, length_mm = 0.83"),
                                    name="other_design.toml")
-    assert reused(other_design) == 3926
-    weight = experiment_with(tmp_path, ("weights = { ideal = 1.0,", "weights = { ideal = 2.0,"), name="w.toml")
+    assert reused(other_design) == 5 * 51
+    weight = experiment_with(tmp_path, *small, ("weights = { ideal = 1.0,", "weights = { ideal = 2.0,"), name="w.toml")
     assert reused(weight) == 0
