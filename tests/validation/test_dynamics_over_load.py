@@ -95,12 +95,16 @@ def test_torque_rule_spectrum_then_sweep_then_design_torque(tmp_path):
         D.dynamics_over_load(plain, ["original"], [100.0, -1.0])
 
 
-def test_cli_torques_nmm_json_lists_per_condition(tmp_path, tmp_store, capsys):
+def test_cli_torques_nmm_json_lists_per_condition(over_load, tmp_path, tmp_store, capsys):
+    from gear_core.cache import store_compliance
     from gear_core.cli import main
 
     from gear_core.cli.dynamics import OVER_LOAD_KEYS
 
     path = coarse_case(tmp_path)
+    # the store holds the module's tooth compliance of this macro-geometry (the command's output is
+    # checked here, not the compliance build)
+    store_compliance(load_experiment(path), over_load[1].compliance)
     assert main(["dynamics", str(path), "--design", "original", "--torques-nmm", "150,500", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["torques_nmm"] == [150.0, 500.0] and out["torque_rule"] == "given"
