@@ -69,8 +69,8 @@ def test_optimiser_best_equals_grid_best_on_the_valley(valley):
 
     exp, prob, grid, tmp = valley
     fresh = Problem.from_experiment(exp, prob.evaluator)          # own cache: the studies sample for themselves
-    res = optimize_experiment(exp, problem=fresh, trials=100, seed=2022, storage=f"journal:{tmp / 'single.log'}",
-                              multi=False)
+    # in-memory studies: what the samplers find is checked (the journal is checked by test_short_study_on_the_ltca)
+    res = optimize_experiment(exp, problem=fresh, trials=100, seed=2022, storage="memory", multi=False)
     best = grid_best(grid)
     assert (int(best["tip_relief_amount_um"]), float(best["tip_relief_length_mm"])) == (6, 1.1)
     assert res.best["objective"] <= best["objective"] * 1.01
@@ -86,8 +86,7 @@ def test_pareto_front_on_the_paper_case_conflicts(valley):
     from gear_core.optimize import pareto_table, run_study
 
     exp, prob, grid, tmp = valley
-    study = run_study(prob, mode="multi", n_trials=60, seed=2022, population_size=12,
-                      storage=f"journal:{tmp / 'multi.log'}")
+    study = run_study(prob, mode="multi", n_trials=60, seed=2022, population_size=12, storage="memory")
     front = pareto_table(study, prob)
     assert len(front) > 1 and front["knee"].sum() == 1
     assert not front.duplicated(["tip_relief_amount_um", "tip_relief_length_mm"]).any()
@@ -186,6 +185,8 @@ def test_harris_map_cli_and_the_point_of_the_design(valley, capsys):
                            ("{ low = 0.5, high = 2.0 }", "{ low = 0.8, high = 1.2 }"),
                            ("pinion_torque_nmm = 329.35\n", "pinion_torque_nmm = 329.35\ntorque_sweep_nmm = [100, 329.35]\n"),
                            name="harris.toml")
+    # 16 mesh positions (the same tooth compliance): the map's keys and its point are checked, not resolution
+    path.write_text(path.read_text() + "\n[ltca]\npositions = 16\n")
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("GEARCORE_STORE", str(tmp / "store"))
         small = load_experiment(path)
