@@ -181,13 +181,13 @@ def test_tpe_runs_and_improves(problem):
     assert study.best_value < 1.2
 
 
-def test_same_seed_same_result_one_worker(problem, tmp_path):
+def test_same_seed_same_result_one_worker(problem):
     runs = []
     for k in range(2):
-        study = run_study(problem, n_trials=80, seed=7, storage=journal(tmp_path, f"s{k}"))
+        study = run_study(problem, n_trials=80, seed=7, storage=MEMORY)
         runs.append([(t.params["tip_relief_amount_um"], t.params["tip_relief_length_mm"]) for t in study.trials])
     assert runs[0] == runs[1]
-    other = run_study(problem, n_trials=80, seed=8, storage=journal(tmp_path, "s8"))
+    other = run_study(problem, n_trials=80, seed=8, storage=MEMORY)
     assert [(t.params["tip_relief_amount_um"], t.params["tip_relief_length_mm"]) for t in other.trials] != runs[0]
 
 
@@ -202,9 +202,9 @@ def test_rerun_resumes_and_extends(problem, tmp_path):
     assert [(t.number, t.params, t.value) for t in s3.trials[:30]] == first
 
 
-def test_failed_evaluation_is_recorded_and_the_study_goes_on(paper, tmp_path):
+def test_failed_evaluation_is_recorded_and_the_study_goes_on(paper):
     prob = Problem.from_experiment(paper, AnalyticEvaluator(fail_amounts_um=range(5, 12)))
-    study = run_study(prob, n_trials=120, seed=5, storage=journal(tmp_path))
+    study = run_study(prob, n_trials=120, seed=5, storage=MEMORY)
     failed = [t for t in study.trials if t.state == TrialState.FAIL]
     assert failed, "some trials should land in the failing C_a range"
     assert all("simulated model failure" in t.user_attrs["fail_reason"] for t in failed)
