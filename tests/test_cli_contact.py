@@ -49,7 +49,25 @@ def test_tca_json_keys(tmp_path):
     assert out["conditions"]["vertical"]["contact_centre_offset_mm"] < -0.1
 
 
-def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, caplog):
+def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, caplog, monkeypatch,
+                                                           shared_compliance):
+    """On an empty store the command builds the tooth compliance once and stores it; a second run
+    with another design reads it back. The build returns the session's compliance of the paper
+    pair (shared_compliance: the same build_tooth_compliance on the same pair and slices; the build
+    itself is tested in tests/test_compliance.py), so the caching is checked without a second
+    build of the FE models."""
+    from gear_core import cache
+    from gear_core.config import load_experiment
+
+    exp = load_experiment(EXPERIMENT)
+    compliance = shared_compliance(exp)
+    builds = []
+
+    def build(pair, youngs_modulus_pa, poisson_ratio, face_slices, *args, **kwargs):
+        builds.append((pair.pinion.teeth, pair.gear.teeth, youngs_modulus_pa, poisson_ratio, face_slices))
+        return compliance
+
+    monkeypatch.setattr(cache, "build_tooth_compliance", build)
     caplog.set_level(logging.INFO, logger="gearcore")
     rc, stdout, err = cli(capsys, "ltca", EXPERIMENT, "--design", "paper_optimum", "--json")
     assert rc == 0, err
@@ -64,7 +82,8 @@ def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, ca
         assert cond["tip_edge_load_share"] == 0.0 and cond["corner_contact"] is False   # relieved tips
         assert 0.0 <= cond["max_edge_pressure_mpa"] < cond["max_contact_pressure_mpa"]   # crowned: ends unloaded
         assert "max_corner_pressure_mpa" not in cond
-    # the first run built the compliance and stored it
+    # the first run built the compliance of the file's pair and stored it
+    assert builds == [(20, 58, *exp.elastic_constants(), exp.ltca.face_slices)]
     assert "building the tooth compliance" in caplog.text
     stored = list((tmp_store / "tooth_compliance").glob("*.parquet"))
     assert stored
@@ -72,7 +91,7 @@ def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, ca
     caplog.clear()
     rc, _, err = cli(capsys, "ltca", EXPERIMENT, "--design", "original", "--json")
     assert rc == 0, err
-    assert "building the tooth compliance" not in caplog.text
+    assert "building the tooth compliance" not in caplog.text and len(builds) == 1
     assert list((tmp_store / "tooth_compliance").glob("*.parquet")) == stored and len(stored) == 1
     # --help lists every key the command prints
     keys = set(out) | {k for cond in out["conditions"].values() for k in cond}
