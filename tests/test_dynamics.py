@@ -42,9 +42,11 @@ def test_bad_samples_are_named():
 def test_quasi_static_dte_is_the_loaded_te_and_table_columns():
     ph, k, e = D.synthetic_mesh(64, 2.0e7, 3.0e7, ste_amplitude_m=0.3e-6)
     F = 35.0
-    # 600 rpm: f_m = 200 Hz against f_n = 250 kHz, quasi-static (f_m / f_n = 8e-4)
-    res = D.simulate_sweeps({("a", "ideal"): (ph, k, e)}, D.MeshParameters(20, 1e-5, F, 0.05), [600.0],
-                            D.SweepSettings(directions=("up",)), history_speeds_rpm=[600.0])
+    # 3000 rpm: f_m = 1 kHz against f_n = 250 kHz, quasi-static (f_m / f_n = 4e-3: amplification
+    # 1 / (1 - r^2) - 1 = 1.6e-5), with a fifth of the steps of 600 rpm (a mesh cycle spans f_n / f_m
+    # natural periods)
+    res = D.simulate_sweeps({("a", "ideal"): (ph, k, e)}, D.MeshParameters(20, 1e-5, F, 0.05), [3000.0],
+                            D.SweepSettings(directions=("up",)), history_speeds_rpm=[3000.0])
     r, harm, hist = res.response, res.harmonics, res.histories
     lte = e + F / k
     assert r.dte_pp_um.iloc[0] == pytest.approx(np.ptp(lte) * 1e6, rel=0.02)
