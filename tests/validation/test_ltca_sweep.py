@@ -35,17 +35,16 @@ def test_sweep_at_the_design_torque_is_the_single_ltca(paper):
         assert part["mean_mesh_stiffness_n_per_m"].is_monotonic_increasing   # Hertz: stiffer under load
 
 
-def test_load_sweep_figure(paper, tmp_path):
+def test_load_sweep_figure(paper):
     from gear_core.ltca import figures
+    from gear_core.plotting import png_bytes
 
     exp, model = paper
     table = ltca.load_sweep(model, exp.designs["original"], {"ideal": exp.conditions["ideal"]}, [100.0, 329.0, 900.0],
                             "original")
     fig = figures.load_sweep_figure(table)
     assert fig.axes[0].get_xlabel() == "pinion torque (N mm)" and len(fig.axes[0].lines) == 2
-    fig.savefig(tmp_path / "sweep.png")
-    figures.close(fig)
-    assert (tmp_path / "sweep.png").stat().st_size > 1000
+    assert len(png_bytes(fig)) > 1000
 
 
 def test_default_sweep_torques(paper):
