@@ -52,10 +52,10 @@ def test_tca_json_keys(tmp_path):
 def test_ltca_json_keys_and_compliance_cached_in_the_store(tmp_store, capsys, caplog, monkeypatch,
                                                            shared_compliance):
     """On an empty store the command builds the tooth compliance once and stores it; a second run
-    with another design reads it back. The build returns the session's compliance of the paper
-    pair (shared_compliance: the same build_tooth_compliance on the same pair and slices; the build
-    itself is tested in tests/test_compliance.py), so the caching is checked without a second
-    build of the FE models."""
+    with another design reads it back. The build returns the paper pair's compliance of the
+    shared_compliance fixture (the same build_tooth_compliance on the same pair and slices; the
+    build itself is tested in tests/test_compliance.py), so the caching is checked without a
+    second build of the FE models."""
     from gear_core import cache
     from gear_core.config import load_experiment
 

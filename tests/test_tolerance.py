@@ -256,7 +256,7 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_store, capsys, args, words):
 def test_cli_json(tmp_path, tmp_store, seed_compliance, capsys):
     from gear_core.cli import main
 
-    # 12 positions: a short analysis; the paper's face slices: the compliance the session shares
+    # 12 positions: a short analysis; the paper's face slices: the shared_compliance fixture's compliance
     text = EXPERIMENT.read_text() + "\n[ltca]\npositions = 12\n"
     if "[tolerances]" not in text:
         text += "\n[tolerances]\nhorizontal_misalignment_deg = { uniform_half_range = 0.06 }\n"
