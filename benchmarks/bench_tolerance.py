@@ -113,10 +113,11 @@ def robust_study(exp, compliance, workers: int, figure: Path | None = None) -> d
         if figure is not None:
             import pandas as pd
 
-            from gear_core.tolerance.figures import pplte_distribution_png
+            from gear_core.plotting import png_bytes
+            from gear_core.tolerance.figures import pplte_distribution_figure
 
             nominal = {name: out[name]["pplte_um"]["ideal"] for name in designs}
-            figure.write_bytes(pplte_distribution_png(pd.concat(frames, ignore_index=True), nominal))
+            figure.write_bytes(png_bytes(pplte_distribution_figure(pd.concat(frames, ignore_index=True), nominal)))
         return out
 
 

@@ -21,7 +21,8 @@ from gear_core.config import ConfigError, load_experiment, parse_experiment
 from gear_core.optimize import (AnalyticEvaluator, OptimizationError, Problem, compare_with_grid,
                                 design_toml, evaluate_grid, grid_best, optimize_experiment,
                                 pareto_table, run_study, trials_table)
-from gear_core.optimize.figures import convergence_png, landscape_png, pareto_png
+from gear_core.optimize.figures import convergence_figure, landscape_figure, pareto_figure
+from gear_core.plotting import png_bytes
 
 from helpers import ROOT
 from helpers import EXPERIMENT as PAPER
@@ -451,9 +452,11 @@ def test_optimize_experiment_outputs_and_toml_round_trip(paper, problem, grid):
     done = res.trials[(res.trials["state"] == "COMPLETE") & res.trials["feasible"]]
     assert s["best"]["objective"] == done["objective"].min()
     assert s["sampler"] in ("nsga2", "tpe") and set(s["studies"]) == {"nsga2", "tpe"}
-    for png in (landscape_png(res.grid, {"nsga2": (s["best"]["tip_relief_amount_um"], s["best"]["tip_relief_length_mm"])}),
-                pareto_png(res.pareto, res.multi_trials),
-                convergence_png({"nsga2": res.trials}, float(res.comparison["grid_objective"].iloc[0]))):
+    best = (s["best"]["tip_relief_amount_um"], s["best"]["tip_relief_length_mm"])
+    for fig in (landscape_figure(res.grid, {"nsga2": best}), pareto_figure(res.pareto, res.multi_trials),
+                convergence_figure({"nsga2": res.trials}, float(res.comparison["grid_objective"].iloc[0]))):
+        assert fig.axes[0].get_xlabel() and fig.axes[0].get_ylabel()          # labelled axes
+        png = png_bytes(fig)
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
 
 

@@ -9,6 +9,7 @@ import pytest
 
 from gear_core import rig as R
 from gear_core.cli import main
+from gear_core.plotting import save_png
 from gear_core.rig import figures
 
 from helpers import EXPERIMENT as EXP
@@ -93,11 +94,12 @@ def test_compare_with_simulation_metrics(tmp_path):
     with pytest.raises(R.RigDataError, match="condition 'vertical'"):
         R.compare_with_simulation(res.rms, sim, condition="vertical")
     # figures
-    figs = [figures.plot_rms_over_speed(res.rms, tmp_path / "f15.png"),
-            figures.plot_speed_frequency_map(res.speed_frequency_map, tmp_path / "f16.png", pinion_teeth=20,
-                                             bands=res.resonance_bands),
-            figures.plot_test_vs_simulation(curves, tmp_path / "f17.png", metrics=m.reset_index())]
-    for f in figs:
+    figs = [figures.rms_over_speed_figure(res.rms),
+            figures.speed_frequency_map_figure(res.speed_frequency_map, pinion_teeth=20, bands=res.resonance_bands),
+            figures.test_vs_simulation_figure(curves, metrics=m.reset_index())]
+    for k, fig in enumerate(figs):
+        assert any(ax.get_xlabel() == "pinion speed (rpm)" for ax in fig.axes)
+        f = save_png(fig, tmp_path / f"f{15 + k}.png")
         assert f.stat().st_size > 10_000 and f.read_bytes()[:4] == b"\x89PNG"
 
 

@@ -175,15 +175,13 @@ def run_harris(args) -> int:
                "pplte_um": {c: harris_grid(table, "amount", c)[2].tolist() for c in conds},
                "pplte_by_length_um": {c: harris_grid(table, "length", c)[2].tolist() for c in conds}}
     if args.figures:
-        from ..optimize.figures import harris_png
+        from ..optimize.figures import harris_figure
+        from ..plotting import save_png
 
-        out = Path(args.figures)
-        out.mkdir(parents=True, exist_ok=True)
         payload["figures"] = {}
         for kind in ("amount", "length"):
-            path = out / f"harris_{kind}.png"
-            path.write_bytes(harris_png(table, kind, harris_marks(exp, kind), exp.operating.pinion_torque_nmm))
-            payload["figures"][kind] = str(path)
+            fig = harris_figure(table, kind, harris_marks(exp, kind), exp.operating.pinion_torque_nmm)
+            payload["figures"][kind] = str(save_png(fig, Path(args.figures) / f"harris_{kind}.png"))
     return common.emit(args, payload, human_harris)
 
 

@@ -1,18 +1,22 @@
-"""Figures of the optimisation (matplotlib Agg, PNG bytes): landscape, Pareto front, convergence."""
+"""Figures of the optimisation as matplotlib Figures (Agg backend; gear_core.plotting.png_bytes
+makes the PNG): landscape, Pareto front, convergence, Harris map, vibration optimum."""
 
 from __future__ import annotations
 
 import itertools
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
-from ..plotting import png_bytes as _png
 from ..plotting import pyplot as _plt
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def landscape_png(grid: pd.DataFrame, best: dict[str, tuple[float, float]] | None = None,
-                  paper: tuple[float, float] | None = (6.0, 0.83)) -> bytes:
+
+def landscape_figure(grid: pd.DataFrame, best: dict[str, tuple[float, float]] | None = None,
+                     paper: tuple[float, float] | None = (6.0, 0.83)) -> Figure:
     """Eq. (1) over (C_a, L_a) from the grid, with the optimisers' best points marked."""
     plt = _plt()
     per = grid.drop_duplicates(["tip_relief_amount_um", "la_index"])
@@ -41,7 +45,7 @@ def landscape_png(grid: pd.DataFrame, best: dict[str, tuple[float, float]] | Non
     ax.set_ylabel("tip relief length $L_a$ (mm)")
     ax.set_title("Objective landscape (weighted PPLTE, eq. 1)")
     ax.legend(loc="upper right", fontsize=8)
-    return _png(fig)
+    return fig
 
 
 def _lognorm(z):
@@ -65,7 +69,7 @@ def _pareto_label(name: str) -> str:
     return PARETO_LABELS.get(name, name)
 
 
-def pareto_png(front: pd.DataFrame, trials: pd.DataFrame | None = None) -> bytes:
+def pareto_figure(front: pd.DataFrame, trials: pd.DataFrame | None = None) -> Figure:
     """The Pareto front over its objectives (pairwise for more than two): every complete trial
     in grey, the front's designs in red with their C_a / L_a, the knee point marked."""
     from gear_core.optimize.pareto import column, front_objectives, trial_objectives
@@ -101,10 +105,10 @@ def pareto_png(front: pd.DataFrame, trials: pd.DataFrame | None = None) -> bytes
         ax.legend(fontsize=8)
     fig.suptitle("NSGA-II Pareto front (labels: C_a um / L_a mm; trials beyond the front's range not shown)")
     fig.tight_layout()
-    return _png(fig)
+    return fig
 
 
-def convergence_png(trials: dict[str, pd.DataFrame], grid_best: float | None = None) -> bytes:
+def convergence_figure(trials: dict[str, pd.DataFrame], grid_best: float | None = None) -> Figure:
     """Running best of eq. (1) over trials for each optimiser (and the grid's best)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.2))
@@ -120,11 +124,11 @@ def convergence_png(trials: dict[str, pd.DataFrame], grid_best: float | None = N
     ax.set_title("Convergence")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
-    return _png(fig)
+    return fig
 
 
-def harris_png(table: pd.DataFrame, kind: str, marks: dict[str, tuple[float, float]] | None = None,
-               design_torque_nmm: float | None = None) -> bytes:
+def harris_figure(table: pd.DataFrame, kind: str, marks: dict[str, tuple[float, float]] | None = None,
+                  design_torque_nmm: float | None = None) -> Figure:
     """Contours of the PPLTE over relief amount (or length) x torque, one panel per condition,
     designs marked at the design torque (``marks``: label -> (relief value, torque))."""
     from gear_core.optimize.harris import harris_grid
@@ -148,10 +152,10 @@ def harris_png(table: pd.DataFrame, kind: str, marks: dict[str, tuple[float, flo
         if marks:
             ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
-    return _png(fig)
+    return fig
 
 
-def vibration_png(trials: pd.DataFrame, comparison: pd.DataFrame, objective: str = "dynamic") -> bytes:
+def vibration_figure(trials: pd.DataFrame, comparison: pd.DataFrame, objective: str = "dynamic") -> Figure:
     """The vibration study's trials over (C_a, L_a), coloured by its objective (eq. 1; ``dynamic``
     or ``design_load``), with the PPLTE optimum and the vibration optimum marked
     (gear_core.optimize.vibration)."""
@@ -173,4 +177,4 @@ def vibration_png(trials: pd.DataFrame, comparison: pd.DataFrame, objective: str
     ax.set_title(f"Vibration optimum beside the PPLTE optimum\n{len(per)} trials of the {what} study", fontsize=11)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8)
     fig.tight_layout()
-    return _png(fig)
+    return fig

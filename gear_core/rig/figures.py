@@ -1,4 +1,4 @@
-"""Figures of a test-rig campaign (matplotlib, Agg backend, PNG): paper Figures 15, 16 and 17.
+"""Figures of a test-rig campaign as matplotlib Figures (Agg backend): paper Figures 15, 16 and 17.
 
 Each design keeps one colour in every panel and figure (:func:`design_colours`, in order of
 first appearance); a torque or condition other than the compared one is drawn dashed. Speed axes
@@ -16,10 +16,10 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
-from ..plotting import png_bytes  # noqa: E402
+from ..plotting import save_png  # noqa: E402
 from .curves import design_curve  # noqa: E402
 
-__all__ = ["design_colours", "plot_rms_over_speed", "plot_speed_frequency_map", "plot_test_vs_simulation",
+__all__ = ["design_colours", "rms_over_speed_figure", "speed_frequency_map_figure", "test_vs_simulation_figure",
            "campaign_figures"]
 
 _STYLES = ("-", "--", ":", "-.")
@@ -40,19 +40,12 @@ def _speed_limits(speeds) -> tuple[float, float]:
     return float(sp[0] - half), float(sp[-1] + half)
 
 
-def _save(fig, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(png_bytes(fig))
-    return path
-
-
 def _load_label(torque_nm, condition) -> str:
     t = "" if torque_nm is None or not np.isfinite(torque_nm) else f"{torque_nm:g} N m"
     return ", ".join(x for x in (t, condition) if x)
 
 
-def plot_rms_over_speed(rms: pd.DataFrame, path, *, title: str = "Test rig: RMS of acceleration over speed") -> Path:
+def rms_over_speed_figure(rms: pd.DataFrame, *, title: str = "Test rig: RMS of acceleration over speed") -> plt.Figure:
     """Figure 15: RMS of the filtered acceleration over pinion speed, one line (with markers) per
     design and load; one panel per channel and one for the quadratic mean over channels. Speeds
     whose mesh frequency lies in a rig resonance band are marked with open circles."""
@@ -84,12 +77,12 @@ def plot_rms_over_speed(rms: pd.DataFrame, path, *, title: str = "Test rig: RMS 
     axes[-1, 0].set_xlim(*_speed_limits(rms["speed_rpm"]))
     axes[-1, 0].set_xlabel("pinion speed (rpm)")
     fig.suptitle(title + (" [synthetic]" if "synthetic" in rms and rms["synthetic"].any() else ""))
-    return _save(fig, path)
+    return fig
 
 
-def plot_speed_frequency_map(spectra: pd.DataFrame, path, *, channel: str | None = None, design: str | None = None,
-                             pinion_teeth: int | None = None, orders=(1, 2, 3), bands: pd.DataFrame | None = None,
-                             f_max_hz: float | None = None) -> Path:
+def speed_frequency_map_figure(spectra: pd.DataFrame, *, channel: str | None = None, design: str | None = None,
+                               pinion_teeth: int | None = None, orders=(1, 2, 3), bands: pd.DataFrame | None = None,
+                               f_max_hz: float | None = None) -> plt.Figure:
     """Figure 16: PSD per speed step (log colour) over pinion speed and frequency, mesh orders as
     rays f = k z n / 60, detected fixed-frequency resonance bands shaded."""
     g = spectra
@@ -129,10 +122,10 @@ def plot_speed_frequency_map(spectra: pd.DataFrame, path, *, channel: str | None
     ax.set_xlabel("pinion speed (rpm)")
     ax.set_ylabel("frequency (Hz)")
     ax.set_title(f"Speed-frequency map, channel {channel}" + (f", design {design}" if design else ""))
-    return _save(fig, path)
+    return fig
 
 
-def plot_test_vs_simulation(curves: pd.DataFrame, path, *, metrics: pd.DataFrame | None = None) -> Path:
+def test_vs_simulation_figure(curves: pd.DataFrame, *, metrics: pd.DataFrame | None = None) -> plt.Figure:
     """Figure 17: normalised RMS of acceleration, test and simulation, one panel per design;
     test speeds affected by rig resonances are marked."""
     designs = list(dict.fromkeys(curves["design"]))
@@ -158,15 +151,15 @@ def plot_test_vs_simulation(curves: pd.DataFrame, path, *, metrics: pd.DataFrame
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[-1, 0].set_xlabel("pinion speed (rpm)")
-    return _save(fig, path)
+    return fig
 
 
 def campaign_figures(res, out_dir) -> list[Path]:
     """Figure 15 and one Figure 16 per channel of a processed campaign (CampaignResult) in ``out_dir``."""
     out = Path(out_dir)
-    files = [plot_rms_over_speed(res.rms, out / "rig_rms_over_speed.png")]
+    files = [save_png(rms_over_speed_figure(res.rms), out / "rig_rms_over_speed.png")]
     for ch in sorted(res.rms["channel"].unique()):
-        files.append(plot_speed_frequency_map(res.speed_frequency_map, out / f"rig_speed_frequency_{ch}.png",
-                                              channel=ch, pinion_teeth=res.settings.pinion_teeth,
-                                              bands=res.resonance_bands))
+        fig = speed_frequency_map_figure(res.speed_frequency_map, channel=ch, pinion_teeth=res.settings.pinion_teeth,
+                                         bands=res.resonance_bands)
+        files.append(save_png(fig, out / f"rig_speed_frequency_{ch}.png"))
     return files

@@ -1,18 +1,22 @@
-"""Figures of the tolerance analysis (matplotlib Agg, PNG bytes): the distribution of the PPLTE of
-several designs on the same samples, and the sensitivity of one design."""
+"""Figures of the tolerance analysis as matplotlib Figures (Agg backend; gear_core.plotting.png_bytes
+makes the PNG): the distribution of the PPLTE of several designs on the same samples, and the
+sensitivity of one design."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
-from ..plotting import png_bytes as _png
 from ..plotting import pyplot as _plt
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def pplte_distribution_png(samples: pd.DataFrame, nominal: dict[str, float] | None = None,
-                           column: str = "pplte_um") -> bytes:
+
+def pplte_distribution_figure(samples: pd.DataFrame, nominal: dict[str, float] | None = None,
+                              column: str = "pplte_um") -> Figure:
     """Share of the samples below a PPLTE (empirical distribution function) per design, P95
     marked, with the histogram below; ``nominal``: design -> PPLTE without deviations (marked)."""
     plt = _plt()
@@ -38,10 +42,10 @@ def pplte_distribution_png(samples: pd.DataFrame, nominal: dict[str, float] | No
     top.legend(loc="lower right", fontsize=8)
     bottom.set_xlabel("PPLTE (um)")
     bottom.set_ylabel("samples (-)")
-    return _png(fig)
+    return fig
 
 
-def sensitivity_png(sensitivity: pd.DataFrame, design: str) -> bytes:
+def sensitivity_figure(sensitivity: pd.DataFrame, design: str) -> Figure:
     """First-order and total Sobol indices of the PPLTE per tolerance of one design."""
     plt = _plt()
     rows = sensitivity[sensitivity["design"] == design]
@@ -55,4 +59,4 @@ def sensitivity_png(sensitivity: pd.DataFrame, design: str) -> bytes:
     ax.set_xlabel("share of the PPLTE variance (-)")
     ax.set_title(f"Which tolerance drives the PPLTE scatter: {design}")
     ax.legend(loc="best", fontsize=8)
-    return _png(fig)
+    return fig

@@ -35,7 +35,7 @@ from gear_core.optimize import (EvaluationCache, Problem, compare_with_grid, des
                                 evaluate_grid, evaluator_for_experiment, grid_best, optimum_table, pareto_table,
                                 run_study, trials_table, with_optimum)
 from gear_core.optimize.choice import choose_optimum
-from gear_core.optimize.figures import convergence_png, harris_png, landscape_png, pareto_png, vibration_png
+from gear_core.optimize.figures import convergence_figure, harris_figure, landscape_figure, pareto_figure, vibration_figure
 from gear_core.optimize.harris import harris_design, harris_map as harris_table, harris_marks
 from gear_core.optimize.objectives import objectives
 from gear_core.optimize.study import SEARCH_VERSION
@@ -98,8 +98,9 @@ def _study_asset(study: str, kinds: set[str], description: str, parts: tuple[str
                     op_tags={STUDY_TAG: study}, description=description)
 
 
-def _png(store: StoreResource, asset: str, df: pd.DataFrame, name: str, data: bytes, experiment: str):
-    return store.write_file(asset, gear_store.version_of(df), f"{name}.png", data, experiment).path
+def _figure(store: StoreResource, asset: str, df: pd.DataFrame, name: str, fig, experiment: str):
+    """The figure as ``name``.png beside the version of ``df``; its path."""
+    return store.write_figure(asset, gear_store.version_of(df), name, fig, experiment).path
 
 
 @_study_asset(
@@ -165,10 +166,10 @@ def optimization_study(context: dg.AssetExecutionContext, config: OptimizationCo
         "gap_percent": float(ga["gap_percent"]),
         "comparison": md_table(cmp.reset_index()),
         "studies": dg.MetadataValue.json(names),
-        **figures({"landscape": _png(store, "optimization_study", df, "landscape",
-                                     landscape_png(objective_grid, best), name),
-                   "convergence": _png(store, "optimization_study", df, "convergence",
-                                       convergence_png(tables, float(ga["grid_objective"])), name)}),
+        **figures({"landscape": _figure(store, "optimization_study", df, "landscape",
+                                        landscape_figure(objective_grid, best), name),
+                   "convergence": _figure(store, "optimization_study", df, "convergence",
+                                          convergence_figure(tables, float(ga["grid_objective"])), name)}),
     }
     if pd.notna(ga["trials_to_within_1_percent"]):
         meta["trials_to_within_1_percent"] = int(ga["trials_to_within_1_percent"])
@@ -196,8 +197,8 @@ def pareto_front(context: dg.AssetExecutionContext, config: OptimizationConfig, 
         "pareto_size": int(front["trial"].nunique()) if len(front) else 0,
         "n_trials": int(all_trials["trial"].nunique()),
         "study": study.study_name,
-        **figures({"pareto": _png(store, "pareto_front", front, "pareto", pareto_png(front, all_trials),
-                                  context.partition_key)}),
+        **figures({"pareto": _figure(store, "pareto_front", front, "pareto", pareto_figure(front, all_trials),
+                                     context.partition_key)}),
     })
 
 
@@ -277,8 +278,8 @@ def vibration_optimum(context: dg.AssetExecutionContext, config: OptimizationCon
     return versioned(df, {
         **{k: v for k, v in verdict.items() if k != "sentence"}, "sentence": dg.MetadataValue.md(verdict["sentence"]),
         "study": result.study_name, "n_trials": int(result.trials["trial"].nunique()),
-        **figures({"vibration_optimum": _png(store, "vibration_optimum", df, "vibration_optimum",
-                                             vibration_png(result.trials, df, result.objective), name)}),
+        **figures({"vibration_optimum": _figure(store, "vibration_optimum", df, "vibration_optimum",
+                                                vibration_figure(result.trials, df, result.objective), name)}),
     })
 
 
@@ -299,9 +300,9 @@ def harris_map(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame
     model = ltca.ContactModel.from_experiment(exp, ToothCompliance.from_frame(tooth_compliance))
     df = harris_table(model, exp, design, ltca.sweep_torques_nmm(exp))
     relief = getattr(design, exp.optimization.apply_to[0]).tip_relief
-    files = {f"harris_{kind}": _png(store, "harris_map", df, f"harris_{kind}",
-                                    harris_png(df, kind, harris_marks(exp, kind), exp.operating.pinion_torque_nmm),
-                                    context.partition_key) for kind in ("amount", "length")}
+    files = {f"harris_{kind}": _figure(store, "harris_map", df, f"harris_{kind}",
+                                       harris_figure(df, kind, harris_marks(exp, kind), exp.operating.pinion_torque_nmm),
+                                       context.partition_key) for kind in ("amount", "length")}
     return versioned(df, {"design": name, "tip_relief_amount_um": float(relief.amount_um),
                           "tip_relief_length_mm": float(relief.length_mm),
                           "marked": dg.MetadataValue.json(list(harris_marks(exp, "amount"))), **figures(files)})

@@ -20,7 +20,7 @@ from gear_core import cache
 from gear_core import store as gear_store
 from gear_core.compliance import ToothCompliance
 from gear_core.tolerance import ToleranceModel, analyse, has_tolerances
-from gear_core.tolerance.figures import pplte_distribution_png, sensitivity_png
+from gear_core.tolerance.figures import pplte_distribution_figure, sensitivity_figure
 from gear_core.tolerance.robust import TOLERANCE_CODE_VERSION
 
 from ..designs import analysed
@@ -64,15 +64,15 @@ def tolerance(context: dg.AssetExecutionContext, tooth_compliance: pd.DataFrame,
     summary, samples, sens = (pd.concat([getattr(r, t) for r in results], ignore_index=True)
                               for t in ("summary", "samples", "sensitivity"))
     nominal = {r.design: r.nominal["pplte_um"] for r in results}
-    path = store.write_file("tolerance_analysis", gear_store.version_of(summary), "pplte_distribution.png",
-                            pplte_distribution_png(samples, nominal), name).path
+    path = store.write_figure("tolerance_analysis", gear_store.version_of(summary), "pplte_distribution",
+                              pplte_distribution_figure(samples, nominal), name).path
     p95 = {f"pplte_p95_um/{r.design}": r.value("pplte_um", "p95") for r in results}
     yield versioned(summary, {"samples": int(exp.tolerances.samples), "seed": int(exp.tolerances.seed),
                               "elapsed_s": sum(r.elapsed_s for r in results), **p95,
                               **figures({"pplte_distribution": path})}, "tolerance_analysis")
     yield versioned(samples, None, "tolerance_samples")
     sens_version = gear_store.version_of(sens)
-    sens_figures = {f"sensitivity_{d}": store.write_file("tolerance_sensitivity", sens_version, f"sensitivity_{d}.png",
-                                                         sensitivity_png(sens, d), name).path
+    sens_figures = {f"sensitivity_{d}": store.write_figure("tolerance_sensitivity", sens_version, f"sensitivity_{d}",
+                                                           sensitivity_figure(sens, d), name).path
                     for d in sens["design"].unique()}
     yield versioned(sens, {"table": md_table(sens), **figures(sens_figures)}, "tolerance_sensitivity")
