@@ -96,7 +96,7 @@ def test_compare_with_simulation_metrics(tmp_path):
     # figures
     figs = [figures.rms_over_speed_figure(res.rms),
             figures.speed_frequency_map_figure(res.speed_frequency_map, pinion_teeth=20, bands=res.resonance_bands),
-            figures.test_vs_simulation_figure(curves, metrics=m.reset_index())]
+            figures.rig_vs_simulation_figure(curves, metrics=m.reset_index())]
     for k, fig in enumerate(figs):
         assert any(ax.get_xlabel() == "pinion speed (rpm)" for ax in fig.axes)
         f = save_png(fig, tmp_path / f"f{15 + k}.png")

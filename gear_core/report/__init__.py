@@ -84,7 +84,7 @@ def rig_figures(out_dir, *, rig_rms: pd.DataFrame | None = None,
             fig = RF.speed_frequency_map_figure(speed_frequency_map, design=d, pinion_teeth=pinion_teeth)
             figs[f"rig_speed_frequency_map_{d}"] = save_png(fig, out_dir / f"rig_speed_frequency_map_{d}.png")
     if test_vs_simulation is not None and len(test_vs_simulation):
-        figs["test_vs_simulation"] = save_png(RF.test_vs_simulation_figure(test_vs_simulation),
+        figs["test_vs_simulation"] = save_png(RF.rig_vs_simulation_figure(test_vs_simulation),
                                               out_dir / "test_vs_simulation.png")
     return figs
 

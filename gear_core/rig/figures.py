@@ -19,7 +19,7 @@ from matplotlib.colors import LogNorm  # noqa: E402
 from ..plotting import save_png  # noqa: E402
 from .curves import design_curve  # noqa: E402
 
-__all__ = ["design_colours", "rms_over_speed_figure", "speed_frequency_map_figure", "test_vs_simulation_figure",
+__all__ = ["design_colours", "rms_over_speed_figure", "speed_frequency_map_figure", "rig_vs_simulation_figure",
            "campaign_figures"]
 
 _STYLES = ("-", "--", ":", "-.")
@@ -125,7 +125,7 @@ def speed_frequency_map_figure(spectra: pd.DataFrame, *, channel: str | None = N
     return fig
 
 
-def test_vs_simulation_figure(curves: pd.DataFrame, *, metrics: pd.DataFrame | None = None) -> plt.Figure:
+def rig_vs_simulation_figure(curves: pd.DataFrame, *, metrics: pd.DataFrame | None = None) -> plt.Figure:
     """Figure 17: normalised RMS of acceleration, test and simulation, one panel per design;
     test speeds affected by rig resonances are marked."""
     designs = list(dict.fromkeys(curves["design"]))
